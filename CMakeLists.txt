@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+project(tangle VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TANGLE_WERROR "Treat warnings in our code as errors" OFF)
+set(TANGLE_WARNINGS -Wall -Wextra -Wpedantic)
+if(TANGLE_WERROR)
+  list(APPEND TANGLE_WARNINGS -Werror)
+endif()
+
+# Every dependency is a Debian 12 package (scripts/install-deps.sh).
+find_package(mujoco REQUIRED)
+find_package(ompl REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Paths baked into binaries so tools and tests find the committed models from any directory.
+set(TANGLE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+function(tangle_target_defaults target)
+  target_compile_options(${target} PRIVATE ${TANGLE_WARNINGS})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE TANGLE_SOURCE_DIR="${TANGLE_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(sim)
+add_subdirectory(modelgen)
+add_subdirectory(planner)
+add_subdirectory(render)
+add_subdirectory(apps)
+add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs every build and run-time dependency of tangle from Debian 12 packages (run as root).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y --no-install-recommends \
+  build-essential cmake pkg-config git \
+  libmujoco-dev libqhull-dev \
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev \
+  liburdfdom-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
+  libosmesa6-dev libpng-dev ffmpeg \
+  libgtest-dev libgmock-dev libbenchmark-dev
