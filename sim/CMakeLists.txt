@@ -1,0 +1,8 @@
+add_library(tangle_sim
+  world.cpp
+  pose.cpp
+  collision.cpp
+  topology.cpp
+  puzzle.cpp)
+tangle_target_defaults(tangle_sim)
+target_link_libraries(tangle_sim PUBLIC mujoco::mujoco Eigen3::Eigen Threads::Threads)

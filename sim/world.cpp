@@ -1,0 +1,97 @@
+#include "sim/world.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+
+#include "sim/collision.hpp"
+#include "sim/error.hpp"
+
+#ifndef TANGLE_SOURCE_DIR
+#define TANGLE_SOURCE_DIR "."
+#endif
+
+namespace tangle::sim {
+namespace {
+
+void throwingError(const char* msg) { throw MujocoError(std::string("MuJoCo error: ") + msg); }
+
+void loggingWarning(const char* msg) { std::fprintf(stderr, "tangle: MuJoCo warning: %s\n", msg); }
+
+}  // namespace
+
+void installMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = throwingError;
+    mju_user_warning = loggingWarning;
+    setContactPrefilter(true);
+  });
+}
+
+ModelPtr loadModel(const std::string& path) {
+  installMujocoHandlers();
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  if (!m) throw InputError(path, "", err[0] ? err : "MuJoCo could not load the model");
+  return ModelPtr(m);
+}
+
+ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& worldbodyXml,
+                             const std::string& where) {
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(basePath)) throw InputError(basePath, "", "no such file");
+  char tmpl[] = "/tmp/tangle-model-XXXXXX";
+  if (!mkdtemp(tmpl)) throw InputError(where, "", "cannot create a temporary folder");
+  const fs::path dir(tmpl);
+  struct Cleanup {
+    fs::path d;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(d, ec);
+    }
+  } cleanup{dir};
+  const fs::path base(basePath);
+  fs::copy(base.parent_path(), dir / "m", fs::copy_options::recursive);
+  const fs::path wrapper = dir / "m" / ("tangle_extras_" + base.filename().string());
+  {
+    std::ofstream out(wrapper);
+    out << "<mujoco>\n  <include file=\"" << base.filename().string() << "\"/>\n  <worldbody>\n"
+        << worldbodyXml << "  </worldbody>\n</mujoco>\n";
+  }
+  installMujocoHandlers();
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(wrapper.c_str(), nullptr, err, sizeof err);
+  if (!m) throw InputError(where, "obstacles", std::string("MuJoCo rejected the model: ") + err);
+  return ModelPtr(m);
+}
+
+DataPtr makeData(const mjModel* m) {
+  mjData* d = mj_makeData(m);
+  if (!d) throw MujocoError("mj_makeData failed");
+  return DataPtr(d);
+}
+
+int requireId(const mjModel* m, mjtObj type, const std::string& name, const std::string& where) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) {
+    const char* kind = type == mjOBJ_BODY    ? "body"
+                       : type == mjOBJ_JOINT ? "joint"
+                       : type == mjOBJ_SITE  ? "site"
+                       : type == mjOBJ_GEOM  ? "geom"
+                       : type == mjOBJ_ACTUATOR ? "actuator"
+                       : type == mjOBJ_CAMERA   ? "camera"
+                                                : "object";
+    throw InputError(where, std::string(kind) + " '" + name + "'", "not found in the model");
+  }
+  return id;
+}
+
+std::string sourcePath(const std::string& relative) {
+  return (std::filesystem::path(TANGLE_SOURCE_DIR) / relative).string();
+}
+
+}  // namespace tangle::sim
