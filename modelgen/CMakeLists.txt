@@ -1,0 +1,6 @@
+# URDF → MJCF conversion and an independent URDF forward-kinematics walk (used to cross-check MuJoCo).
+add_library(tangle_modelgen
+  urdf2mjcf.cpp
+  urdf_chain.cpp)
+tangle_target_defaults(tangle_modelgen)
+target_link_libraries(tangle_modelgen PUBLIC tangle_sim urdfdom::urdfdom_model Eigen3::Eigen)
