@@ -1,0 +1,17 @@
+#pragma once
+// PNG files for rendered images (8-bit RGB, libpng).
+#include <string>
+
+#include "render/renderer.hpp"
+
+namespace tangle::render {
+
+// Writes `img` (rows top-to-bottom) as an 8-bit RGB PNG. Throws InputError(path, "", reason)
+// if the image is malformed or the file cannot be written.
+void writePng(const std::string& path, const Image& img);
+
+// Reads any PNG as 8-bit RGB (alpha composited onto black, palettes expanded). Throws
+// InputError(path, "", reason) on failure.
+Image readPng(const std::string& path);
+
+}  // namespace tangle::render
