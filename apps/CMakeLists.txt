@@ -1,0 +1,9 @@
+add_executable(tangle
+  tangle.cpp
+  cmd_urdf2mjcf.cpp
+  cmd_snapshot.cpp
+  cmd_check.cpp
+  cmd_roadmap.cpp
+  cmd_ring.cpp)
+tangle_target_defaults(tangle)
+target_link_libraries(tangle PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand of `tangle` lives in its own cmd_*.cpp and registers itself here.
+#include <CLI/CLI.hpp>
+
+namespace tangle::apps {
+
+void addUrdf2MjcfCommand(CLI::App& app);  // cmd_urdf2mjcf.cpp
+void addSnapshotCommand(CLI::App& app);   // cmd_snapshot.cpp
+void addCheckCommand(CLI::App& app);      // cmd_check.cpp
+void addRoadmapCommand(CLI::App& app);    // cmd_roadmap.cpp
+void addRingCommand(CLI::App& app);       // cmd_ring.cpp
+
+}  // namespace tangle::apps

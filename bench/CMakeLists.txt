@@ -1,0 +1,3 @@
+add_executable(bench_collision bench_collision.cpp)
+tangle_target_defaults(bench_collision)
+target_link_libraries(bench_collision PRIVATE tangle_sim benchmark::benchmark)

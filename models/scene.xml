@@ -1,0 +1,44 @@
+<!-- The robot world: the PR2 (models/pr2/pr2.xml, generated from pr2.urdf), the card on its
+     stand with the ring (models/puzzle/puzzle.xml), floor and lights. -->
+<mujoco model="tangle_scene">
+  <include file="pr2/pr2.xml"/>
+  <include file="puzzle/puzzle.xml"/>
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10"/>
+  <!-- Robot self pairs + robot/puzzle + ring/card: a few hundred contacts at most. -->
+  <size nconmax="1000" njmax="4000"/>
+  <visual>
+    <global offwidth="1920" offheight="1080" azimuth="200" elevation="-25"/>
+    <quality shadowsize="4096"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.62 0.64 0.66" rgb2="0.52 0.54 0.57"
+             width="512" height="512"/>
+    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.05"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.65 0.78" rgb2="0.12 0.14 0.18"
+             width="512" height="512"/>
+  </asset>
+  <worldbody>
+    <geom name="floor" type="plane" size="4 4 0.05" material="floor" contype="1" conaffinity="1"/>
+    <light name="sun" pos="1 -1 3" dir="-0.3 0.3 -1" directional="true" castshadow="true"/>
+    <light name="fill" pos="-1 1 2.5" dir="0.4 -0.3 -1" directional="true" castshadow="false"
+           diffuse="0.3 0.3 0.3"/>
+    <camera name="overview" pos="1.9 -1.25 1.75" xyaxes="0.6278 0.7784 0 -0.3206 0.2585 0.9112" fovy="45"/>
+    <camera name="card_close" pos="1.35 -0.55 1.35" xyaxes="0.6017 0.7987 0 -0.2856 0.2152 0.9339" fovy="40"/>
+  </worldbody>
+  <!-- The torso and head hold still (the planners move only the arms and grippers). -->
+  <equality>
+    <joint name="hold_torso" joint1="torso_lift_joint" polycoef="0.2 0 0 0 0"/>
+    <joint name="hold_head_pan" joint1="head_pan_joint" polycoef="0 0 0 0 0"/>
+    <joint name="hold_head_tilt" joint1="head_tilt_joint" polycoef="0 0 0 0 0"/>
+  </equality>
+  <!-- qpos: torso, head pan/tilt, right arm (7), right fingers (4), left arm (7), left fingers (4),
+       ring free joint (7). Arm poses from pr2_tuck_arms_action (../shared fact sheet, section 6):
+       "side" = untucked, "tucked" = tucked; "home" = side arms with the ring at its default. -->
+  <keyframe>
+    <key name="home" qpos="0.2 0 0  -0.4 1.0 0.0 -2.05 0.0 -0.1 0.0  0.3 0.3 0.3 0.3  0.4 1.0 0.0 -2.05 0.0 -0.1 0.0  0.3 0.3 0.3 0.3  0.65 -0.08 1.03 -0.707106781 0.707106781 0 0"/>
+    <key name="side" qpos="0.2 0 0  -0.4 1.0 0.0 -2.05 0.0 -0.1 0.0  0.3 0.3 0.3 0.3  0.4 1.0 0.0 -2.05 0.0 -0.1 0.0  0.3 0.3 0.3 0.3  0.65 -0.08 1.03 -0.707106781 0.707106781 0 0"/>
+    <key name="tucked" qpos="0.2 0 0  -0.023593 1.10728 -1.5566882 -2.124408 -1.4175 -1.8417 0.21436  0.0 0.0 0.0 0.0  0.06024 1.248526 1.78907 -1.683386 -1.7343417 -0.0962141 -0.0864407  0.0 0.0 0.0 0.0  0.65 -0.08 1.03 -0.707106781 0.707106781 0 0"/>
+  </keyframe>
+</mujoco>

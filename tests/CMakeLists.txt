@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per tests/test_*.cpp; each links every library (the test decides what it uses).
+file(GLOB TANGLE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${TANGLE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  tangle_target_defaults(${name})
+  target_compile_definitions(${name} PRIVATE
+    TANGLE_BINARY="$<TARGET_FILE:tangle>" TANGLE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
+    nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(${name} tangle)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
