@@ -1,0 +1,123 @@
+// `tangle roadmap init|info|add|grow`: the human-in-the-loop tools of Algorithm 1.
+// Poses are in the card frame: x,y,z,qw,qx,qy,qz or x,y,z:ROT (e.g. -0.08,0.08,0:y90z180).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "apps/commands.hpp"
+#include "planner/object/ring_planner.hpp"
+#include "planner/scenario.hpp"
+#include "sim/error.hpp"
+
+namespace tangle::apps {
+namespace {
+
+using planner::Roadmap;
+
+struct RoadmapArgs {
+  std::string roadmap, model = sim::sourcePath("models/puzzle/ring_card.xml");
+  std::string pose, start, goal;
+  double seconds = 10;
+  std::uint64_t seed = 1;
+  bool verify = false;
+};
+
+std::shared_ptr<planner::RingWorld> world(const RoadmapArgs& a) {
+  return std::make_shared<planner::RingWorld>(sim::loadModel(a.model), a.model);
+}
+
+void printSummary(const Roadmap& r) {
+  std::map<int, int> sizes;
+  for (int v = 0; v < r.vertexCount(); ++v) ++sizes[r.component(v)];
+  std::printf("vertices %d, edges %d, components %d", r.vertexCount(), r.edgeCount(), r.componentCount());
+  if (sizes.size() > 1) {
+    std::printf(" (sizes");
+    for (auto [c, n] : sizes) std::printf(" %d", n);
+    std::printf(")");
+  }
+  std::printf("\n");
+}
+
+void info(const RoadmapArgs& a) {
+  const Roadmap r = Roadmap::load(a.roadmap);
+  std::printf("%s: ", a.roadmap.c_str());
+  printSummary(r);
+  if (!a.verify) return;
+  // Re-check every vertex and edge against the model: catches a roadmap grown on other geometry.
+  auto w = world(a);
+  const planner::RingPlannerParams params;
+  int badV = 0, badE = 0;
+  for (int v = 0; v < r.vertexCount(); ++v) badV += !w->isValid(r.vertex(v));
+  for (const auto& e : r.edges()) badE += !planner::checkRingMotion(*w, r.vertex(e.a), r.vertex(e.b), params.resolution);
+  std::printf("verify on %s: %d invalid vertices, %d invalid edges\n", a.model.c_str(), badV, badE);
+  if (badV || badE) throw CLI::RuntimeError(1);
+}
+
+void add(const RoadmapArgs& a) {
+  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(a.roadmap));
+  planner::RingPlanner p(world(a), roadmap, {}, a.seed);
+  const sim::Pose pose = planner::parsePoseSpec(a.pose, "command line", "POSE");
+  int linked = 0;
+  try {
+    const int v = p.addVertex(pose, &linked);
+    std::printf("added vertex %d linked to %d neighbours; ", v, linked);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("command line", "POSE", e.what());
+  }
+  roadmap->save(a.roadmap);
+  printSummary(*roadmap);
+}
+
+void grow(const RoadmapArgs& a) {
+  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(a.roadmap));
+  planner::RingPlanner p(world(a), roadmap, {}, a.seed);
+  const sim::Pose s = planner::parsePoseSpec(a.start, "command line", "--start");
+  const sim::Pose g = planner::parsePoseSpec(a.goal, "command line", "--goal");
+  planner::GrowReport rep;
+  try {
+    rep = p.grow(s, g, ompl::base::timedPlannerTerminationCondition(a.seconds));
+  } catch (const std::invalid_argument& e) {
+    throw InputError("command line", "--start/--goal", e.what());
+  }
+  std::printf("%s (%.3f s, +%d vertices, +%d edges)\n", rep.message.c_str(), rep.seconds, rep.addedVertices,
+              rep.addedEdges);
+  if (rep.interesting) roadmap->save(a.roadmap);
+  printSummary(*roadmap);
+}
+
+}  // namespace
+
+void addRoadmapCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("roadmap", "grow and inspect the ring's roadmap (Algorithm 1)");
+  cmd->require_subcommand(1);
+  auto a = std::make_shared<RoadmapArgs>();
+  auto common = [&](CLI::App* sub) {
+    sub->add_option("roadmap", a->roadmap, "roadmap file (YAML)")->required();
+    sub->add_option("--model", a->model, "object-only model (default models/puzzle/ring_card.xml)");
+  };
+  auto* init = cmd->add_subcommand("init", "write an empty roadmap");
+  init->add_option("roadmap", a->roadmap, "roadmap file (YAML)")->required();
+  init->callback([a] {
+    if (std::filesystem::exists(a->roadmap)) throw InputError(a->roadmap, "", "already exists");
+    Roadmap().save(a->roadmap);
+    std::printf("wrote empty roadmap %s\n", a->roadmap.c_str());
+  });
+  auto* inf = cmd->add_subcommand("info", "vertices, edges and connected components");
+  common(inf);
+  inf->add_flag("--verify", a->verify, "re-check every vertex and edge against the model");
+  inf->callback([a] { info(*a); });
+  auto* ad = cmd->add_subcommand("add", "add one pose, linked to its nearest vertices");
+  common(ad);
+  ad->add_option("pose", a->pose, "pose in the card frame")->required();
+  ad->callback([a] { add(*a); });
+  auto* gr = cmd->add_subcommand("grow", "one Algorithm-1 step: a start/goal pair");
+  common(gr);
+  gr->add_option("--start", a->start, "start pose in the card frame")->required();
+  gr->add_option("--goal", a->goal, "goal pose in the card frame")->required();
+  gr->add_option("--time", a->seconds, "seconds of sampling to connect them")->check(CLI::PositiveNumber);
+  gr->add_option("--seed", a->seed, "random seed");
+  gr->callback([a] { grow(*a); });
+}
+
+}  // namespace tangle::apps

@@ -1,0 +1,55 @@
+#pragma once
+// OMPL view of the ring: SE(3) in the card frame, validity from MuJoCo, and a motion validator
+// whose step bounds the travel of every ring point (not OMPL's default state-space fraction).
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+
+#include <memory>
+
+#include "planner/object/ring_world.hpp"
+#include "planner/object/roadmap.hpp"
+
+namespace tangle::planner {
+
+// Tuning constants of level 1, in one place (docs/ring-planner.md explains each).
+struct RingPlannerParams {
+  // Max travel of any ring point between two collision checks along a motion (m). The gap leaves
+  // 1 mm of play a side, so 1 mm steps cannot jump over a wall the card is thinner than.
+  double resolution = 0.001;
+  // Card-frame bounds of the ring centre (m).
+  double boundLow[3] = {-0.45, -0.40, -0.35};
+  double boundHigh[3] = {0.45, 0.45, 0.35};
+  int nearestK = 10;                  // k of Algorithm 1 and of query connection
+  int queryLinks = 3;                 // a query stops linking start/goal after this many valid edges
+  double maxEdgeTravel = 0.25;        // longest edge tried while sampling (m of ring travel)
+  int shortcutAttempts = 20;          // random shortcut tries per query (after a greedy pass)
+  double densifyStep = 0.001;         // output path: ring point travel per pose (m) ...
+  double densifyAngle = 0.01;         // ... and rotation per pose (rad)
+};
+
+sim::Pose stateToPose(const ompl::base::State* s);
+void poseToState(const sim::Pose& p, ompl::base::State* s);
+
+// Straight SE(3) motion check from a to b (linear position, shortest slerp), checked every
+// `resolution` of ring-point travel in bisection order (colliding middles are found first).
+bool checkRingMotion(const RingWorld& world, const sim::Pose& a, const sim::Pose& b, double resolution);
+sim::Pose interpolate(const sim::Pose& a, const sim::Pose& b, double t);
+
+class RingMotionValidator : public ompl::base::MotionValidator {
+ public:
+  RingMotionValidator(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const RingWorld> world,
+                      double resolution);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& lastValid) const override;
+
+ private:
+  std::shared_ptr<const RingWorld> world_;
+  double resolution_;
+};
+
+ompl::base::SpaceInformationPtr makeRingSpaceInformation(std::shared_ptr<const RingWorld> world,
+                                                         const RingPlannerParams& params);
+
+}  // namespace tangle::planner

@@ -1,0 +1,196 @@
+#include "planner/object/roadmap.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+
+#include "sim/error.hpp"
+
+namespace tangle::planner {
+
+double ringTravel(const sim::Pose& a, const sim::Pose& b, double radius) {
+  return (a.p - b.p).norm() + radius * sim::angleBetween(a.q, b.q);
+}
+
+int UnionFind::add() {
+  parent_.push_back(static_cast<int>(parent_.size()));
+  rank_.push_back(0);
+  ++components_;
+  return parent_.back();
+}
+
+int UnionFind::find(int v) const {
+  while (parent_[v] != v) {
+    parent_[v] = parent_[parent_[v]];  // path halving
+    v = parent_[v];
+  }
+  return v;
+}
+
+bool UnionFind::unite(int a, int b) {
+  a = find(a);
+  b = find(b);
+  if (a == b) return false;
+  if (rank_[a] < rank_[b]) std::swap(a, b);
+  parent_[b] = a;
+  if (rank_[a] == rank_[b]) ++rank_[a];
+  --components_;
+  return true;
+}
+
+int Roadmap::addVertex(const sim::Pose& pose) {
+  vertices_.push_back(pose);
+  adjacency_.emplace_back();
+  return components_.add();
+}
+
+bool Roadmap::hasEdge(int a, int b) const {
+  const auto& n = adjacency_[a];
+  return std::find(n.begin(), n.end(), b) != n.end();
+}
+
+bool Roadmap::addEdge(int a, int b) {
+  if (a == b || hasEdge(a, b)) return false;
+  edges_.push_back({a, b});
+  adjacency_[a].push_back(b);
+  adjacency_[b].push_back(a);
+  components_.unite(a, b);
+  return true;
+}
+
+std::vector<int> Roadmap::nearest(const sim::Pose& pose, int count, double radius) const {
+  std::vector<std::pair<double, int>> d;
+  d.reserve(vertices_.size());
+  for (int v = 0; v < vertexCount(); ++v) d.emplace_back(ringTravel(pose, vertices_[v], radius), v);
+  const size_t k = std::min<size_t>(static_cast<size_t>(std::max(count, 0)), d.size());
+  std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
+  std::vector<int> out;
+  for (size_t i = 0; i < k; ++i) out.push_back(d[i].second);
+  return out;
+}
+
+namespace {
+
+constexpr const char* kFormat = "tangle-ring-roadmap";
+constexpr int kVersion = 1;
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+}  // namespace
+
+void Roadmap::save(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path, "", "cannot write the file");
+    out << "# Ring roadmap for tangle; format in docs/roadmap-format.md.\n"
+        << "format: " << kFormat << "\nversion: " << kVersion << "\nframe: card\n"
+        << "geometry: \"" << geometry << "\"\n";
+    out << "notes:" << (notes.empty() ? " []\n" : "\n");
+    for (const auto& n : notes) out << "  - " << YAML::Node(n) << "\n";
+    out << "vertex_count: " << vertexCount() << "\nedge_count: " << edgeCount() << "\n";
+    out << "vertices:" << (vertices_.empty() ? " []\n" : "\n");
+    for (const auto& v : vertices_) {
+      const auto a = v.toArray7();
+      out << "  - [";
+      for (int i = 0; i < 7; ++i) out << (i ? ", " : "") << num(a[i]);
+      out << "]\n";
+    }
+    out << "edges:" << (edges_.empty() ? " []\n" : "\n");
+    for (const auto& e : edges_) out << "  - [" << e.a << ", " << e.b << "]\n";
+    out << "end: true\n";
+    if (!out) throw InputError(path, "", "write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+Roadmap Roadmap::load(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, "", "YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  auto need = [&](const char* key) {
+    if (!root.IsMap() || !root[key]) throw InputError(path, key, "missing");
+    return root[key];
+  };
+  try {
+    if (need("format").as<std::string>() != kFormat)
+      throw InputError(path, "format", "expected '" + std::string(kFormat) + "'");
+    if (need("version").as<int>() != kVersion)
+      throw InputError(path, "version", "unsupported version " + root["version"].as<std::string>() +
+                                            " (this build reads " + std::to_string(kVersion) + ")");
+    if (need("frame").as<std::string>() != "card") throw InputError(path, "frame", "must be 'card'");
+    if (!need("end").as<bool>()) throw InputError(path, "end", "must be true");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, "", "bad header value: " + e.msg);
+  }
+  Roadmap r;
+  if (root["geometry"]) r.geometry = root["geometry"].as<std::string>();
+  if (root["notes"])
+    for (const auto& n : root["notes"]) r.notes.push_back(n.as<std::string>());
+
+  const YAML::Node vs = need("vertices"), es = need("edges");
+  if (!vs.IsSequence()) throw InputError(path, "vertices", "must be a list");
+  if (!es.IsSequence()) throw InputError(path, "edges", "must be a list");
+  std::map<std::array<double, 7>, int> seen;
+  for (size_t i = 0; i < vs.size(); ++i) {
+    const std::string field = "vertices[" + std::to_string(i) + "]";
+    std::vector<double> a;
+    try {
+      a = vs[i].as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, field, "must be a list of 7 numbers");
+    }
+    const sim::Pose p = sim::parsePose7(a, path, field);
+    std::array<double, 7> key{};
+    std::copy(a.begin(), a.end(), key.begin());
+    if (auto [it, fresh] = seen.emplace(key, static_cast<int>(i)); !fresh)
+      throw InputError(path, field, "duplicate of vertices[" + std::to_string(it->second) + "]");
+    r.addVertex(p);
+  }
+  for (size_t i = 0; i < es.size(); ++i) {
+    const std::string field = "edges[" + std::to_string(i) + "]";
+    std::vector<long> e;
+    try {
+      e = es[i].as<std::vector<long>>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, field, "must be a pair of vertex indices");
+    }
+    if (e.size() != 2) throw InputError(path, field, "must be a pair of vertex indices");
+    for (long v : e)
+      if (v < 0 || v >= r.vertexCount())
+        throw InputError(path, field, "names vertex " + std::to_string(v) + ", which does not exist");
+    if (e[0] == e[1]) throw InputError(path, field, "is a loop");
+    if (!r.addEdge(static_cast<int>(e[0]), static_cast<int>(e[1])))
+      throw InputError(path, field, "duplicate edge");
+  }
+  auto count = [&](const char* key, int actual) {
+    int expected = 0;
+    try {
+      expected = need(key).as<int>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, key, "must be an integer");
+    }
+    if (expected != actual)
+      throw InputError(path, key, "says " + std::to_string(expected) + " but the file has " +
+                                      std::to_string(actual) + " (truncated or edited?)");
+  };
+  count("vertex_count", r.vertexCount());
+  count("edge_count", r.edgeCount());
+  return r;
+}
+
+}  // namespace tangle::planner
