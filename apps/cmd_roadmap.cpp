@@ -1,6 +1,8 @@
 // `tangle roadmap init|info|add|grow`: the human-in-the-loop tools of Algorithm 1.
 // Poses are in the card frame: x,y,z,qw,qx,qy,qz or x,y,z:ROT (e.g. -0.08,0.08,0:y90z180).
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -115,7 +117,16 @@ void addRoadmapCommand(CLI::App& app) {
   common(gr);
   gr->add_option("--start", a->start, "start pose in the card frame")->required();
   gr->add_option("--goal", a->goal, "goal pose in the card frame")->required();
-  gr->add_option("--time", a->seconds, "seconds of sampling to connect them")->check(CLI::PositiveNumber);
+  gr->add_option("--time", a->seconds, "seconds of sampling to connect them")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(s.c_str(), &end);
+            if (s.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0))
+              return "must be a positive number of seconds, got '" + s + "'";
+            return "";
+          },
+          "SECONDS"));
   gr->add_option("--seed", a->seed, "random seed");
   gr->callback([a] { grow(*a); });
 }

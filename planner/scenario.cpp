@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -110,14 +112,9 @@ struct Reader {
 
 }  // namespace
 
-Scenario loadScenario(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw InputError(path, "", "no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, "", "YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+namespace {
+
+Scenario readScenario(const std::string& path, const YAML::Node& root) {
   if (!root.IsMap()) throw InputError(path, "", "must be a YAML map");
   Reader r{path};
   Scenario s;
@@ -145,11 +142,13 @@ Scenario loadScenario(const std::string& path) {
     s.hasCardPose = true;
   }
   const YAML::Node ring = r.need(root, "ring", "ring");
+  if (!ring.IsMap()) throw InputError(path, "ring", "must be a map with start and goal");
   s.ringStart = r.pose(r.need(ring, "start", "ring.start"), "ring.start");
   s.ringGoal = r.pose(r.need(ring, "goal", "ring.goal"), "ring.goal");
   if (ring["start_support"]) s.startSupport = r.support(ring["start_support"], "ring.start_support");
   if (ring["goal_support"]) s.goalSupport = r.support(ring["goal_support"], "ring.goal_support");
   if (const YAML::Node pl = root["planning"]) {
+    if (!pl.IsMap()) throw InputError(path, "planning", "must be a map (resolution, time_limit)");
     if (pl["resolution"]) s.resolution = r.number(pl["resolution"], "planning.resolution");
     if (pl["time_limit"]) s.timeLimit = r.number(pl["time_limit"], "planning.time_limit");
   }
@@ -160,8 +159,14 @@ Scenario loadScenario(const std::string& path) {
     if (!obs.IsSequence()) throw InputError(path, "obstacles", "must be a list");
     for (size_t i = 0; i < obs.size(); ++i) {
       const std::string f = "obstacles[" + std::to_string(i) + "]";
+      if (!obs[i].IsMap()) throw InputError(path, f, "must be a map (name, type, frame, pose, size)");
       Obstacle o;
       o.name = r.str(r.need(obs[i], "name", f + ".name"), f + ".name");
+      // The name goes into generated MJCF (obstacle_<name>): keep it to identifier characters.
+      const bool plain = !o.name.empty() && std::all_of(o.name.begin(), o.name.end(), [](unsigned char c) {
+        return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+      });
+      if (!plain) throw InputError(path, f + ".name", "'" + o.name + "' must be letters, digits, '_', '-' or '.'");
       const std::string kind = r.str(r.need(obs[i], "type", f + ".type"), f + ".type");
       if (kind == "box") o.kind = Obstacle::Kind::Box;
       else if (kind == "capsule") o.kind = Obstacle::Kind::Capsule;
@@ -184,6 +189,23 @@ Scenario loadScenario(const std::string& path) {
     }
   }
   return s;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path, "", "no such file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, "", "YAML error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  try {
+    return readScenario(path, root);
+  } catch (const YAML::Exception& e) {  // a shape the field checks did not foresee (e.g. a map as a key)
+    throw InputError(path, "", "unexpected YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
 }
 
 std::string obstacleXml(const Scenario& s, const sim::Pose& cardWorld) {

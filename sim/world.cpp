@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <string>
 
 #include "sim/collision.hpp"
 #include "sim/error.hpp"
@@ -16,9 +17,31 @@
 namespace tangle::sim {
 namespace {
 
-void throwingError(const char* msg) { throw MujocoError(std::string("MuJoCo error: ") + msg); }
+// MuJoCo's messages span lines (e.g. "XML parse error 14:\nError=... Line number=3: ...\n"), but
+// every tangle error is one line: fold each line break (and the space around it) into one space.
+std::string oneLine(const char* msg) {
+  std::string out;
+  bool pendingBreak = false;
+  for (const char* c = msg; *c; ++c) {
+    if (*c == '\n' || *c == '\r') {
+      pendingBreak = true;
+      while (!out.empty() && (out.back() == ' ' || out.back() == '\t')) out.pop_back();
+    } else if (pendingBreak && (*c == ' ' || *c == '\t')) {
+      continue;
+    } else {
+      if (pendingBreak && !out.empty()) out += ' ';
+      pendingBreak = false;
+      out += *c;
+    }
+  }
+  return out;
+}
 
-void loggingWarning(const char* msg) { std::fprintf(stderr, "tangle: MuJoCo warning: %s\n", msg); }
+void throwingError(const char* msg) { throw MujocoError("MuJoCo error: " + oneLine(msg)); }
+
+void loggingWarning(const char* msg) {
+  std::fprintf(stderr, "tangle: MuJoCo warning: %s\n", oneLine(msg).c_str());
+}
 
 }  // namespace
 
@@ -36,7 +59,7 @@ ModelPtr loadModel(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
   char err[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-  if (!m) throw InputError(path, "", err[0] ? err : "MuJoCo could not load the model");
+  if (!m) throw InputError(path, "", err[0] ? oneLine(err) : "MuJoCo could not load the model");
   return ModelPtr(m);
 }
 
@@ -65,7 +88,7 @@ ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& wor
   installMujocoHandlers();
   char err[1024] = "";
   mjModel* m = mj_loadXML(wrapper.c_str(), nullptr, err, sizeof err);
-  if (!m) throw InputError(where, "obstacles", std::string("MuJoCo rejected the model: ") + err);
+  if (!m) throw InputError(where, "obstacles", "MuJoCo rejected the model: " + oneLine(err));
   return ModelPtr(m);
 }
 

@@ -86,6 +86,17 @@ std::string num(double x) {
   return buf;
 }
 
+// A scalar of type T, or InputError naming the field: a wrong-typed value is bad input, never a
+// yaml-cpp exception.
+template <typename T>
+T scalarAs(const std::string& path, const YAML::Node& n, const std::string& field, const char* what) {
+  try {
+    if (n.IsScalar()) return n.as<T>();
+  } catch (const YAML::Exception&) {
+  }
+  throw InputError(path, field, std::string("must be ") + what);
+}
+
 }  // namespace
 
 void Roadmap::save(const std::string& path) const {
@@ -126,25 +137,31 @@ Roadmap Roadmap::load(const std::string& path) {
     if (!root.IsMap() || !root[key]) throw InputError(path, key, "missing");
     return root[key];
   };
-  try {
-    if (need("format").as<std::string>() != kFormat)
-      throw InputError(path, "format", "expected '" + std::string(kFormat) + "'");
-    if (need("version").as<int>() != kVersion)
-      throw InputError(path, "version", "unsupported version " + root["version"].as<std::string>() +
-                                            " (this build reads " + std::to_string(kVersion) + ")");
-    if (need("frame").as<std::string>() != "card") throw InputError(path, "frame", "must be 'card'");
-    if (!need("end").as<bool>()) throw InputError(path, "end", "must be true");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, "", "bad header value: " + e.msg);
-  }
+  if (scalarAs<std::string>(path, need("format"), "format", "a string") != kFormat)
+    throw InputError(path, "format", "expected '" + std::string(kFormat) + "'");
+  if (const int v = scalarAs<int>(path, need("version"), "version", "an integer"); v != kVersion)
+    throw InputError(path, "version", "unsupported version " + std::to_string(v) + " (this build reads " +
+                                          std::to_string(kVersion) + ")");
+  if (scalarAs<std::string>(path, need("frame"), "frame", "a string") != "card")
+    throw InputError(path, "frame", "must be 'card'");
   Roadmap r;
-  if (root["geometry"]) r.geometry = root["geometry"].as<std::string>();
-  if (root["notes"])
-    for (const auto& n : root["notes"]) r.notes.push_back(n.as<std::string>());
+  if (root["geometry"]) r.geometry = scalarAs<std::string>(path, root["geometry"], "geometry", "a string");
+  if (const YAML::Node ns = root["notes"]) {
+    if (!ns.IsSequence()) throw InputError(path, "notes", "must be a list of strings");
+    for (size_t i = 0; i < ns.size(); ++i)
+      r.notes.push_back(scalarAs<std::string>(path, ns[i], "notes[" + std::to_string(i) + "]", "a string"));
+  }
+  // The counts are checked right after their list, so a file cut at a line boundary inside the
+  // vertex or edge list is reported as such (before the missing `edges` / `end` it also implies).
+  auto count = [&](const char* key, int actual) {
+    const int expected = scalarAs<int>(path, need(key), key, "an integer");
+    if (expected != actual)
+      throw InputError(path, key, "says " + std::to_string(expected) + " but the file has " +
+                                      std::to_string(actual) + " (truncated or edited?)");
+  };
 
-  const YAML::Node vs = need("vertices"), es = need("edges");
+  const YAML::Node vs = need("vertices");
   if (!vs.IsSequence()) throw InputError(path, "vertices", "must be a list");
-  if (!es.IsSequence()) throw InputError(path, "edges", "must be a list");
   std::map<std::array<double, 7>, int> seen;
   for (size_t i = 0; i < vs.size(); ++i) {
     const std::string field = "vertices[" + std::to_string(i) + "]";
@@ -161,6 +178,9 @@ Roadmap Roadmap::load(const std::string& path) {
       throw InputError(path, field, "duplicate of vertices[" + std::to_string(it->second) + "]");
     r.addVertex(p);
   }
+  count("vertex_count", r.vertexCount());
+  const YAML::Node es = need("edges");
+  if (!es.IsSequence()) throw InputError(path, "edges", "must be a list");
   for (size_t i = 0; i < es.size(); ++i) {
     const std::string field = "edges[" + std::to_string(i) + "]";
     std::vector<long> e;
@@ -177,19 +197,9 @@ Roadmap Roadmap::load(const std::string& path) {
     if (!r.addEdge(static_cast<int>(e[0]), static_cast<int>(e[1])))
       throw InputError(path, field, "duplicate edge");
   }
-  auto count = [&](const char* key, int actual) {
-    int expected = 0;
-    try {
-      expected = need(key).as<int>();
-    } catch (const YAML::Exception&) {
-      throw InputError(path, key, "must be an integer");
-    }
-    if (expected != actual)
-      throw InputError(path, key, "says " + std::to_string(expected) + " but the file has " +
-                                      std::to_string(actual) + " (truncated or edited?)");
-  };
-  count("vertex_count", r.vertexCount());
   count("edge_count", r.edgeCount());
+  if (!root["end"]) throw InputError(path, "end", "missing (the file is truncated?)");
+  if (!scalarAs<bool>(path, root["end"], "end", "true")) throw InputError(path, "end", "must be true");
   return r;
 }
 
