@@ -5,8 +5,8 @@
   <include file="puzzle/puzzle.xml"/>
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10"/>
-  <!-- Robot self pairs + robot/puzzle + ring/card: a few hundred contacts at most. -->
-  <size nconmax="1000" njmax="4000"/>
+  <!-- Contacts: a few hundred at most. njmax sizes efc_AR (njmax^2 doubles per mjData): keep it modest. -->
+  <size nconmax="1000" njmax="1000"/>
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="200" elevation="-25"/>
     <quality shadowsize="4096"/>

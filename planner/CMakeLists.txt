@@ -5,7 +5,15 @@ add_library(tangle_planner
   object/ring_world.cpp
   object/ring_space.cpp
   object/ring_planner.cpp
-  object/ring_problem.cpp)
+  object/ring_problem.cpp
+  object/baselines.cpp
+  arm/robot.cpp
+  grasp/grasp_set.cpp
+  grasp/ik.cpp
+  grasp/follower.cpp
+  arm/arm_planner.cpp
+  manipulation/manip_world.cpp
+  manipulation/two_level.cpp)
 tangle_target_defaults(tangle_planner)
 # Only OMPL's own dir: its config also lists /usr/include, which breaks -isystem include_next.
 target_include_directories(tangle_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})

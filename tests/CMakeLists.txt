@@ -9,6 +9,7 @@ foreach(src ${TANGLE_TEST_SOURCES})
   tangle_target_defaults(${name})
   target_compile_definitions(${name} PRIVATE
     TANGLE_BINARY="$<TARGET_FILE:tangle>" TANGLE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
     nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)

@@ -1,0 +1,104 @@
+// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] --out DIR`:
+// the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
+// (docs/plan-format.md). Exit 1 when no plan was found (report.json says which phase and why).
+#include <nlohmann/json.hpp>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "apps/commands.hpp"
+#include "planner/manipulation/two_level.hpp"
+#include "sim/error.hpp"
+
+namespace tangle::apps {
+namespace {
+
+struct SolveArgs {
+  std::string scenario, out, strategy = "lazy";
+  std::uint64_t seed = 1;
+  double timeLimit = -1;
+};
+
+void writeJson(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw InputError(path, "", "cannot write");
+    f << j.dump(1) << "\n";
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int run(const SolveArgs& a) {
+  planner::SolveOptions o;
+  if (a.strategy == "lazy") o.strategy = planner::Strategy::Lazy;
+  else if (a.strategy == "eager") o.strategy = planner::Strategy::Eager;
+  else throw InputError("command line", "--strategy", "must be lazy or eager, not '" + a.strategy + "'");
+  const planner::Scenario s = planner::loadScenario(a.scenario);
+  std::filesystem::create_directories(a.out);
+  o.seed = a.seed;
+  // OMPL draws every planner's RNG seed from one process-wide generator: seed it once, here,
+  // before any planner exists, so the same --seed gives the same plan.
+  ompl::RNG::setSeed(a.seed);
+  o.timeLimit = a.timeLimit;
+  o.savedSceneXml = a.out + "/scene.xml";
+  const planner::SolveResult r = planner::solveTwoLevel(s, o);
+
+  nlohmann::json report = {
+      {"success", r.success}, {"failure", r.failure}, {"failed_phase", r.failedPhase},
+      {"scenario", a.scenario}, {"problem", planner::problemName(s.problem)}, {"seed", a.seed},
+      {"strategy", a.strategy},
+      {"time", {{"total", r.tTotal}, {"ring_planning", r.tRing}, {"grasp_search", r.tGraspSearch},
+                {"arm_planning", r.tArmPlanning}, {"simplification", r.tSimplify}}},
+      {"arm_planning_calls", r.armPlanningCalls}, {"grasp_switches", r.graspSwitches},
+      {"grasps_evaluated", r.graspsEvaluated}, {"backtracks", r.backtracks},
+      {"samples", r.samples.size()}, {"motion_seconds", r.samples.empty() ? 0.0 : r.samples.back().t}};
+  writeJson(a.out + "/report.json", report);
+  if (!r.success) {
+    std::fprintf(stderr, "tangle solve: %s: no plan (%s): %s\n", a.scenario.c_str(), r.failedPhase.c_str(), r.failure.c_str());
+    return 1;
+  }
+  nlohmann::json plan = {{"format", "tangle-plan"}, {"version", 1}, {"model", "scene.xml"},
+                         {"scenario", a.scenario}, {"problem", planner::problemName(s.problem)},
+                         {"seed", a.seed}, {"strategy", a.strategy}, {"joints", r.joints},
+                         {"start_ring", r.startRing.toArray7()}, {"goal_ring", r.goalRing.toArray7()},
+                         {"start_support", s.startSupport == planner::Support::Fixture ? "fixture" : "resting"},
+                         {"goal_support", s.goalSupport == planner::Support::Fixture ? "fixture" : "resting"},
+                         {"grasp_switches", r.graspSwitches}};
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& sm : r.samples)
+    samples.push_back({{"t", sm.t}, {"q", sm.q}, {"ring", sm.ring.toArray7()}, {"holder", sm.holder}, {"phase", sm.phase}});
+  plan["samples"] = std::move(samples);
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : r.events)
+    events.push_back({{"t", e.t}, {"type", e.type}, {"arm", e.arm}, {"grasp", e.grasp}, {"grasp_name", e.graspName}});
+  plan["events"] = std::move(events);
+  writeJson(a.out + "/plan.json", plan);
+  std::printf("%s: plan in %.2f s (ring %.1f ms, grasp search %.2f s, arm planning %.2f s in %d calls), %d grasp switches, "
+              "%zu samples, %.1f s of motion -> %s\n",
+              s.name.c_str(), r.tTotal, r.tRing * 1e3, r.tGraspSearch, r.tArmPlanning, r.armPlanningCalls, r.graspSwitches,
+              r.samples.size(), r.samples.back().t, a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void addSolveCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("solve", "plan the ring and the arms (two levels)");
+  auto a = std::make_shared<SolveArgs>();
+  cmd->add_option("scenario", a->scenario, "scenario YAML")->required();
+  cmd->add_option("--seed", a->seed, "random seed (OMPL's and ours)")->check(CLI::Range(1ull, ~0ull >> 1));
+  cmd->add_option("--strategy", a->strategy, "lazy (plan arms only for the chosen grasp) or eager (the paper's)");
+  cmd->add_option("--time-limit", a->timeLimit, "seconds for the whole solve (default: the scenario's)")
+      ->check(CLI::Validator([](std::string& v) { return std::stod(v) > 0 ? "" : "must be a positive number of seconds"; },
+                             "SECONDS"));
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([a] {
+    const int rc = run(*a);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace tangle::apps

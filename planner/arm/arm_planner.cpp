@@ -1,0 +1,207 @@
+#include "planner/arm/arm_planner.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace tangle::planner {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+double sweep(const ArmQ& a, const ArmQ& b) {
+  double s = 0;
+  for (int i = 0; i < 7; ++i) s += kLever[i] * std::abs(a[i] - b[i]);
+  return s;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+ArmQ toArm(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  ArmQ q{};
+  for (int i = 0; i < 7; ++i) q[i] = v->values[i];
+  return q;
+}
+
+void fromArm(const ArmQ& q, ob::State* s) {
+  auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  for (int i = 0; i < 7; ++i) v->values[i] = q[i];
+}
+
+int motionSteps(const ArmQ& a, const ArmQ& b, double sweepStep) {
+  return std::max(1, static_cast<int>(std::ceil(sweep(a, b) / sweepStep)));
+}
+
+double maxStep(const ArmQ& a, const ArmQ& b) {
+  double m = 0;
+  for (int i = 0; i < 7; ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+ArmQ lerp(const ArmQ& a, const ArmQ& b, double t) {
+  ArmQ q{};
+  for (int i = 0; i < 7; ++i) q[i] = a[i] + t * (b[i] - a[i]);
+  return q;
+}
+
+// Checks every kTransitSweepStep of sweep (see arm_planner.hpp for why that is enough).
+class ArmMotionValidator : public ob::MotionValidator {
+ public:
+  ArmMotionValidator(const ob::SpaceInformationPtr& si) : ob::MotionValidator(si) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const ArmQ a = toArm(s1), b = toArm(s2);
+    const int n = motionSteps(a, b, kTransitSweepStep);
+    ob::State* tmp = si_->allocState();
+    bool ok = true;
+    for (int i = 1; i <= n && ok; ++i) {
+      fromArm(lerp(a, b, static_cast<double>(i) / n), tmp);
+      ok = si_->isValid(tmp);
+    }
+    si_->freeState(tmp);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    const ArmQ a = toArm(s1), b = toArm(s2);
+    const int n = motionSteps(a, b, kTransitSweepStep);
+    ob::State* tmp = si_->allocState();
+    for (int i = 1; i <= n; ++i) {
+      fromArm(lerp(a, b, static_cast<double>(i) / n), tmp);
+      if (!si_->isValid(tmp)) {
+        last.second = static_cast<double>(i - 1) / n;
+        if (last.first) fromArm(lerp(a, b, last.second), last.first);
+        si_->freeState(tmp);
+        ++invalid_;
+        return false;
+      }
+    }
+    si_->freeState(tmp);
+    ++valid_;
+    return true;
+  }
+};
+
+}  // namespace
+
+ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+                      const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) {
+  ArmPlan out;
+  const auto t0 = Clock::now();
+  const ArmInfo& arm = w.robot().arm(side);
+  ArmQ goal = goalIn;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(7);
+  ob::RealVectorBounds bounds(7);
+  for (int i = 0; i < 7; ++i) {
+    if (arm.continuous[i]) {
+      goal[i] = start[i] + std::remainder(goal[i] - start[i], 2 * M_PI);
+      bounds.setLow(i, start[i] - M_PI);
+      bounds.setHigh(i, start[i] + M_PI);
+    } else {
+      bounds.setLow(i, arm.lower[i]);
+      bounds.setHigh(i, arm.upper[i]);
+    }
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&w, &state, side](const ob::State* s) {
+    std::vector<double> q = state;
+    w.robot().setArm(q, side, toArm(s));
+    return w.checkTransit(q, side).valid;
+  });
+  si->setMotionValidator(std::make_shared<ArmMotionValidator>(si));
+  si->setup();
+  ob::ScopedState<> a(space), b(space);
+  fromArm(start, a.get());
+  fromArm(goal, b.get());
+  if (!si->isValid(a.get())) {
+    out.why = "arm start configuration collides";
+    return out;
+  }
+  if (!si->isValid(b.get())) {
+    out.why = "arm goal configuration collides";
+    return out;
+  }
+  std::vector<ArmQ> way;
+  if (si->checkMotion(a.get(), b.get())) {
+    way = {start, goal};
+  } else {
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(a, b);
+    auto planner = std::make_shared<og::RRTConnect>(si);
+    planner->setRange(0.5);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    // OMPL's RNG is seeded once per process (ompl::RNG::setSeed); this sampler's stream comes
+    // from there, so a run is reproducible given the process seed and call order.
+    (void)seed;
+    const auto status = planner->solve(ptc);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      out.why = ptc ? "time limit reached while planning the arm" : "RRTConnect found no arm path";
+      out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      return out;
+    }
+    out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto t1 = Clock::now();
+    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    og::PathSimplifier simplifier(si);
+    simplifier.reduceVertices(*path);
+    simplifier.shortcutPath(*path);
+    for (size_t i = 0; i < path->getStateCount(); ++i) way.push_back(toArm(path->getState(i)));
+    out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  }
+  out.path.push_back(way.front());
+  for (size_t i = 0; i + 1 < way.size(); ++i) {
+    const int n = std::max(motionSteps(way[i], way[i + 1], kTransitSweepStep),
+                           static_cast<int>(std::ceil(maxStep(way[i], way[i + 1]) / kMaxFollowJointStep)));
+    for (int k = 1; k <= n; ++k) out.path.push_back(lerp(way[i], way[i + 1], static_cast<double>(k) / n));
+  }
+  out.ok = true;
+  if (out.planSeconds == 0) out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vector<double> state,
+                           const Eigen::Vector3d& dir, double minDist, double maxDist, bool touchRing) {
+  const mjModel* m = w.model();
+  const ArmInfo& arm = w.robot().arm(side);
+  mju_copy(d->qpos, state.data(), m->nq);
+  mj_kinematics(m, d);
+  const sim::Pose from = toolPose(d, arm);
+  constexpr double kStep = 0.0005;
+  std::vector<ArmQ> out{w.robot().getArm(state, side)};
+  IkOptions o;
+  o.maxIterations = 30;
+  for (int i = 1; i * kStep <= maxDist + 1e-12; ++i) {
+    sim::Pose target = from;
+    target.p = from.p + from.q * (dir * (i * kStep));
+    mju_copy(d->qpos, state.data(), m->nq);
+    if (!solveIk(m, d, arm, target, o).converged) return {};
+    ArmQ q{};
+    for (int k = 0; k < 7; ++k) q[k] = d->qpos[arm.qposAdr[k]];
+    if (maxStep(q, out.back()) > kMaxFollowJointStep) return {};
+    // Joint-space substeps when the arm sweeps more than the fine step for this tool step.
+    const ArmQ prev = out.back();
+    const int n = motionSteps(prev, q, kFineSweepStep);
+    for (int k = 1; k <= n; ++k) {
+      const ArmQ qk = lerp(prev, q, static_cast<double>(k) / n);
+      w.robot().setArm(state, side, qk);
+      if (!w.checkTransit(state, side, touchRing, true).valid) return {};
+      out.push_back(qk);
+    }
+    if (i * kStep >= minDist - 1e-12 && w.checkTransit(state, side, touchRing, false).valid) return out;
+  }
+  return {};
+}
+
+}  // namespace tangle::planner

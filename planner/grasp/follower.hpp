@@ -1,0 +1,33 @@
+#pragma once
+// Makes a grasping arm drag the ring along its path: IK at every path pose, seeded from the
+// previous one, checked for convergence, joint jumps and collisions (paper section III-B).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "planner/grasp/ik.hpp"
+#include "planner/manipulation/manip_world.hpp"
+
+namespace tangle::planner {
+
+using ArmQ = std::array<double, 7>;
+
+// A per-step joint change above this is a "jump" (the plan's own bound between samples).
+inline constexpr double kMaxFollowJointStep = 0.02;
+
+struct FollowResult {
+  int last = -1;            // last path index held (>= from when the start itself is valid)
+  std::vector<ArmQ> q;      // holder arm configuration at path[from .. last]
+  std::string stop;         // why it stopped before the end ("" if it reached the end)
+};
+
+// `state` is the full qpos at path[from] with the holder arm already at its grasp configuration
+// (its fingers closed) and the other arm where it will stay. Follows up to index `to` (inclusive).
+FollowResult followPath(const ManipWorld& w, mjData* d, Side holder, const Grasp& g,
+                        const std::vector<sim::Pose>& path, int from, int to, std::vector<double> state);
+
+// IK for grasp `g` on the ring at `ring` (world), seeded from the arm's values in `state`.
+// On success writes the arm configuration into `state` and returns true.
+bool graspIk(const ManipWorld& w, mjData* d, Side arm, const Grasp& g, const sim::Pose& ring, std::vector<double>& state);
+
+}  // namespace tangle::planner

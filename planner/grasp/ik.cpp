@@ -1,0 +1,56 @@
+#include "planner/grasp/ik.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <vector>
+
+namespace tangle::planner {
+
+sim::Pose toolPose(const mjData* d, const ArmInfo& arm) {
+  const int s = arm.toolSite;
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = d->site_xmat[9 * s + 3 * r + c];
+  return {Eigen::Vector3d(d->site_xpos[3 * s], d->site_xpos[3 * s + 1], d->site_xpos[3 * s + 2]),
+          Eigen::Quaterniond(R).normalized()};
+}
+
+IkResult solveIk(const mjModel* m, mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o) {
+  IkResult r;
+  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
+  Eigen::Matrix<double, 6, 7> J;
+  for (r.iterations = 0;; ++r.iterations) {
+    mj_kinematics(m, d);
+    const sim::Pose now = toolPose(d, arm);
+    const Eigen::Vector3d ep = target.p - now.p;
+    const Eigen::AngleAxisd aa(target.q * now.q.conjugate());  // world-frame rotation error
+    Eigen::Vector3d er = aa.angle() * aa.axis();
+    if (aa.angle() > M_PI) er = (aa.angle() - 2 * M_PI) * aa.axis();
+    r.positionError = ep.norm();
+    r.rotationError = er.norm();
+    if (r.positionError <= o.positionTolerance && r.rotationError <= o.rotationTolerance) {
+      r.converged = true;
+      return r;
+    }
+    if (r.iterations >= o.maxIterations) return r;
+    mj_comPos(m, d);
+    mj_jacSite(m, d, jacp.data(), jacr.data(), arm.toolSite);
+    for (int i = 0; i < 7; ++i)
+      for (int k = 0; k < 3; ++k) {
+        J(k, i) = jacp[k * m->nv + arm.dofAdr[i]];
+        J(3 + k, i) = jacr[k * m->nv + arm.dofAdr[i]];
+      }
+    Eigen::Matrix<double, 6, 1> e;
+    e << ep, er;
+    const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + o.damping * o.damping * Eigen::Matrix<double, 6, 6>::Identity();
+    Eigen::Matrix<double, 7, 1> dq = J.transpose() * A.ldlt().solve(e);
+    const double big = dq.cwiseAbs().maxCoeff();
+    if (big > o.maxStep) dq *= o.maxStep / big;
+    for (int i = 0; i < 7; ++i) {
+      double& q = d->qpos[arm.qposAdr[i]];
+      q = std::clamp(q + dq[i], arm.lower[i], arm.upper[i]);
+    }
+  }
+}
+
+}  // namespace tangle::planner

@@ -1,0 +1,32 @@
+#pragma once
+// Damped-least-squares inverse kinematics on MuJoCo's site Jacobian, for one 7-dof arm.
+#include <mujoco/mujoco.h>
+
+#include "planner/arm/robot.hpp"
+#include "sim/pose.hpp"
+
+namespace tangle::planner {
+
+struct IkOptions {
+  int maxIterations = 50;
+  double damping = 0.02;         // lambda of (J J^T + lambda^2 I)^-1, in (m, rad) units
+  double positionTolerance = 5e-4;  // the convergence bound: 0.5 mm ...
+  double rotationTolerance = 5e-3;  // ... and 0.005 rad
+  double maxStep = 0.2;          // largest joint change per iteration (rad)
+};
+
+struct IkResult {
+  bool converged = false;
+  double positionError = 0, rotationError = 0;
+  int iterations = 0;
+};
+
+// Moves only `arm`'s joints in d->qpos (from their current values: the seed) so the tool site
+// reaches `target` (world). Limited joints are clamped to their range. d's kinematics are left
+// up to date for the final qpos.
+IkResult solveIk(const mjModel* m, mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o = {});
+
+// The tool site's world pose in d (kinematics must be current).
+sim::Pose toolPose(const mjData* d, const ArmInfo& arm);
+
+}  // namespace tangle::planner

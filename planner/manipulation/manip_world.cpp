@@ -1,0 +1,63 @@
+#include "planner/manipulation/manip_world.hpp"
+
+#include <algorithm>
+
+#include "sim/error.hpp"
+
+namespace tangle::planner {
+
+ManipWorld::ManipWorld(const Scenario& s, const std::string& savedXml) {
+  if (s.obstacles.empty()) {
+    model_ = sim::loadModel(s.sceneModel);
+  } else {
+    sim::ModelPtr plain = sim::loadModel(s.sceneModel);
+    const sim::Pose card = s.hasCardPose ? s.cardPose : sim::Puzzle::find(plain.get(), s.sceneModel).cardPose(plain.get());
+    model_ = sim::loadModelWithExtras(s.sceneModel, obstacleXml(s, card), s.path);
+  }
+  puzzle_ = sim::Puzzle::find(model_.get(), s.sceneModel);
+  if (s.hasCardPose)
+    s.cardPose.toMujoco(model_->body_pos + 3 * puzzle_.cardBody, model_->body_quat + 4 * puzzle_.cardBody);
+  card_ = puzzle_.cardPose(model_.get());
+  if (!savedXml.empty()) {
+    char err[512] = "";
+    if (!mj_saveLastXML(savedXml.c_str(), model_.get(), err, sizeof err))
+      throw InputError(savedXml, "", std::string("cannot save the compiled model: ") + err);
+  }
+  robot_ = std::make_unique<Robot>(model_.get(), s.sceneModel);
+  grasps_ = makeGraspSet(puzzle_.ring);
+  const int home = sim::requireId(model_.get(), mjOBJ_KEY, "home", s.sceneModel);
+  home_.assign(model_->key_qpos + home * model_->nq, model_->key_qpos + (home + 1) * model_->nq);
+
+  follow_ = std::make_unique<sim::CollisionChecker>(model_.get(), sim::CheckerOptions{0.0, kFollowClearance});
+  transit_ = std::make_unique<sim::CollisionChecker>(model_.get(), sim::CheckerOptions{0.0, kTransitClearance});
+  const std::vector<int> ring{puzzle_.ringBody};
+  for (int h = 0; h < 4; ++h) {
+    sim::ContactAllowance a(model_.get());
+    if (h == 0 || h == 2) a.allow(robot_->arm(Side::Right).gripperBodies, ring);
+    if (h == 1 || h == 2) a.allow(robot_->arm(Side::Left).gripperBodies, ring);
+    followAllow_.push_back(std::move(a));
+  }
+  for (Side side : {Side::Right, Side::Left}) {
+    const auto& moving = robot_->arm(side).armBodies;
+    std::vector<int> rest;
+    for (int b = 0; b < model_->nbody; ++b)
+      if (std::find(moving.begin(), moving.end(), b) == moving.end()) rest.push_back(b);
+    for (bool touch : {false, true}) {
+      sim::ContactAllowance a(model_.get());
+      a.allow(rest, rest);
+      if (touch) a.allow(robot_->arm(side).gripperBodies, ring);
+      transitAllow_.push_back(std::move(a));
+    }
+  }
+}
+
+sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::optional<Side> holder, bool both) const {
+  const int h = both ? 2 : holder ? static_cast<int>(*holder) : 3;
+  return follow_->check(qpos, &followAllow_[h]);
+}
+
+sim::CheckResult ManipWorld::checkTransit(const std::vector<double>& qpos, Side moving, bool touchRing, bool fine) const {
+  return (fine ? follow_ : transit_)->check(qpos, &transitAllow_[2 * static_cast<int>(moving) + (touchRing ? 1 : 0)]);
+}
+
+}  // namespace tangle::planner

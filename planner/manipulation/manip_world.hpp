@@ -1,0 +1,64 @@
+#pragma once
+// The level-2 world: the robot scene with the scenario's card pose and obstacles, the PR2's arms,
+// the grasp set, and the collision checks level 2 needs.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/arm/robot.hpp"
+#include "planner/grasp/grasp_set.hpp"
+#include "planner/scenario.hpp"
+#include "sim/collision.hpp"
+#include "sim/puzzle.hpp"
+
+namespace tangle::planner {
+
+// Clearances of level 2 (documented in docs/manipulation.md). While the ring is dragged along
+// its path (1 mm steps) states keep 0.5 mm clear, like level 1. Free arm motions are checked
+// every 0.005 rad of joint motion and keep 3 mm clear: a link point 1 m out moves at most
+// 2.5 mm between two checks, so the motion between them cannot touch.
+inline constexpr double kFollowClearance = 0.0005;
+inline constexpr double kTransitClearance = 0.003;
+
+class ManipWorld {
+ public:
+  // Loads the scenario's scene; writes the compiled model to `savedXml` if given (the exact model
+  // the plan is made on, via mj_saveLastXML — call before loading any other model).
+  explicit ManipWorld(const Scenario& s, const std::string& savedXml = "");
+
+  const mjModel* model() const { return model_.get(); }
+  const Robot& robot() const { return *robot_; }
+  const sim::Puzzle& puzzle() const { return puzzle_; }
+  const std::vector<Grasp>& grasps() const { return grasps_; }
+  const sim::Pose& cardPose() const { return card_; }
+  const std::vector<double>& homeQpos() const { return home_; }
+
+  // Follow checks: everything at 0.5 mm clearance except the holding gripper(s) and the ring.
+  sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Side> holder, bool bothHold = false) const;
+  // Free motion of `moving`: only pairs involving its arm bodies count (the rest is static and was
+  // checked when it got there), at 3 mm clearance; `touchRing` lets its gripper touch the ring.
+  // `fine`: 0.5 mm clearance, for tool-frame lines stepped 0.5 mm (approach / back-off), where
+  // the gripper must come close to the card and the ring.
+  sim::CheckResult checkTransit(const std::vector<double>& qpos, Side moving, bool touchRing = false,
+                                bool fine = false) const;
+  std::string describeFollow(const sim::CheckResult& r) const { return follow_->describe(r); }
+  std::string describeTransit(const sim::CheckResult& r) const { return transit_->describe(r); }
+
+  void setRing(std::vector<double>& qpos, const sim::Pose& world) const { puzzle_.setRingPose(qpos, world); }
+
+ private:
+  sim::ModelPtr model_;
+  std::unique_ptr<Robot> robot_;
+  sim::Puzzle puzzle_;
+  std::vector<Grasp> grasps_;
+  sim::Pose card_;
+  std::vector<double> home_;
+  std::unique_ptr<sim::CollisionChecker> follow_, transit_;
+  // [holder: 0 right, 1 left, 2 both, 3 none]
+  std::vector<sim::ContactAllowance> followAllow_;
+  // [moving side][touch ring]
+  std::vector<sim::ContactAllowance> transitAllow_;
+};
+
+}  // namespace tangle::planner

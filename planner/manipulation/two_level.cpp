@@ -1,0 +1,472 @@
+#include "planner/manipulation/two_level.hpp"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+#include "planner/arm/arm_planner.hpp"
+#include "planner/grasp/follower.hpp"
+#include "planner/manipulation/manip_world.hpp"
+#include "planner/object/ring_problem.hpp"
+#include "sim/error.hpp"
+
+namespace tangle::planner {
+
+namespace ob = ompl::base;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Tuning constants of level 2 (docs/manipulation.md).
+constexpr double kPreGraspDistance = 0.05;  // approach / back-off: at least this far (m) ...
+constexpr double kLineMaxDistance = 0.12;   // ... and on until clear for a free motion
+// Directions tried for approach / back-off lines, in the tool frame (x = approach axis); all
+// stay in the plane of the tube (tool x-z), so the open fingers never sweep into it.
+const Eigen::Vector3d kLineDirections[] = {{-1, 0, 0}, {-0.7071, 0, 0.7071}, {-0.7071, 0, -0.7071}, {0, 0, 1}, {0, 0, -1}};
+constexpr double kFingerStep = 0.02;        // finger joint change per sample (rad)
+constexpr int kSwitchBackoff = 20;          // least path steps between hand-off points tried
+constexpr int kSwitchTries = 6;             // hand-off points tried (spread over the hold) before a dead end
+constexpr int kMinProgress = 15;            // a new grasp must carry the ring at least this far
+constexpr int kCandidatesPerSwitch = 6;     // best candidates tried (then backtrack)
+constexpr double kJointSpeed = 0.6;         // rad/s, for the plan's time stamps
+constexpr double kRingSpeed = 0.04;         // m/s
+constexpr double kMinDt = 0.004;            // s
+
+// TANGLE_DEBUG=1 prints the grasp search as it goes (stderr).
+bool debugOn() {
+  static const bool on = std::getenv("TANGLE_DEBUG") != nullptr;
+  return on;
+}
+#define TANGLE_DEBUG_LOG(...)                 \
+  do {                                        \
+    if (debugOn()) std::fprintf(stderr, __VA_ARGS__); \
+  } while (0)
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+enum Holder { kNone = 0, kRight = 1, kLeft = 2, kBoth = 3 };
+Holder holderOf(Side s) { return s == Side::Right ? kRight : kLeft; }
+const char* holderName(int h) { return h == kNone ? "none" : h == kRight ? "right" : h == kLeft ? "left" : "both"; }
+
+struct Frame {
+  std::vector<double> state;  // full qpos
+  int holder;
+  const char* phase;
+};
+
+struct Mark {
+  size_t frame;  // event happens at this frame
+  bool grasp;
+  Side arm;
+  int graspId;
+};
+
+struct Track {
+  std::vector<Frame> frames;
+  std::vector<Mark> marks;
+  int switches = 0;
+};
+
+struct Candidate {
+  Side arm;
+  const Grasp* grasp;
+  std::vector<double> state;  // at the switch index, both arms at their grasp configurations
+  FollowResult follow;        // from the switch index, other arm at rest
+  std::optional<Track> handoff;  // eager: motions planned before ranking
+};
+
+class Search {
+ public:
+  Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o, ob::PlannerTerminationCondition ptc,
+         SolveResult& stats)
+      : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(sim::makeData(w.model())) {
+    for (Side s : {Side::Right, Side::Left}) {
+      rest_[static_cast<int>(s)] = w.robot().keyArm("side", s);
+      tucked_[static_cast<int>(s)] = w.robot().keyArm("tucked", s);
+    }
+  }
+
+  // Track from the ring on its fixture at path[0] to the goal, or nullopt.
+  std::optional<Track> run(std::string& failure, std::string& phase) {
+    std::vector<double> state = w_.homeQpos();
+    for (Side s : {Side::Right, Side::Left}) {
+      w_.robot().setArm(state, s, rest(s));
+      w_.robot().setFingers(state, s, Robot::kFingerOpen);
+    }
+    w_.setRing(state, path_.front());
+    if (const auto c = w_.checkFollow(state, std::nullopt); !c.valid) {
+      failure = "the robot's rest pose collides at the start: " + w_.describeFollow(c);
+      phase = "first_grasp";
+      return std::nullopt;
+    }
+    // First grasp: either arm, any grasp, from the rest pose; the ring sits on its fixture.
+    auto cands = candidates(0, state, std::nullopt);
+    if (cands.empty()) {
+      failure = "no grasp of either arm reaches the ring at its start pose";
+      phase = "first_grasp";
+      return std::nullopt;
+    }
+    for (auto& c : cands) {
+      if (ptc_) break;
+      Track t;
+      t.frames.push_back({state, kNone, "approach"});
+      if (c.handoff) {
+        append(t, *c.handoff);
+      } else if (!approach(t, c.arm, *c.grasp, state, c.state, kNone)) {
+        continue;
+      }
+      std::vector<double> held = t.frames.back().state;
+      if (auto rest = continueFrom(0, c.arm, *c.grasp, held, c.follow, 0)) {
+        append(t, *rest);
+        return t;
+      }
+      ++st_.backtracks;
+    }
+    failure = ptc_ ? "time limit reached" : lastFailure_.empty() ? "no grasp sequence carries the ring to the goal" : lastFailure_;
+    phase = ptc_ ? "time_limit" : lastPhase_.empty() ? "grasp_search" : lastPhase_;
+    return std::nullopt;
+  }
+
+ private:
+  const ArmQ& rest(Side s) const { return rest_[static_cast<int>(s)]; }
+
+  // IK seeds for arm s: its rest pose, the holder's configuration mirrored onto s (the mirror
+  // rule of the fact sheet: negate pan and the three rolls), and the tucked pose.
+  std::vector<ArmQ> seeds(Side s, const std::vector<double>& state, std::optional<Side> holder) const {
+    std::vector<ArmQ> out{rest(s)};
+    if (holder) {
+      ArmQ m = w_.robot().getArm(state, *holder);
+      for (int i : {0, 2, 4, 6}) m[i] = -m[i];
+      for (int i = 0; i < 7; ++i) m[i] = std::clamp(m[i], w_.robot().arm(s).lower[i], w_.robot().arm(s).upper[i]);
+      out.push_back(m);
+    }
+    out.push_back(tucked_[static_cast<int>(s)]);
+    return out;
+  }
+
+  static void append(Track& a, const Track& b) {
+    const size_t off = a.frames.size();
+    a.frames.insert(a.frames.end(), b.frames.begin(), b.frames.end());
+    for (Mark m : b.marks) {
+      m.frame += off;
+      a.marks.push_back(m);
+    }
+    a.switches += b.switches;
+  }
+
+  // Holder `arm` has the ring at path[i] (its grasp configuration in `state`); `follow` is its
+  // hold from i. Returns the rest of the track, or nullopt at a dead end.
+  std::optional<Track> continueFrom(int i, Side arm, const Grasp& g, const std::vector<double>& state,
+                                    const FollowResult& follow, int depth) {
+    const int end = static_cast<int>(path_.size()) - 1;
+    Track t;
+    if (follow.last == end) {
+      appendFollow(t, arm, i, follow, state);
+      if (!finalRelease(t, arm, g)) return std::nullopt;
+      return t;
+    }
+    // Hand-off points: the end of this hold, then earlier ones.
+    const int stride = std::max(kSwitchBackoff, (follow.last - i) / kSwitchTries);
+    for (int k = follow.last, tries = 0; k > i && tries < kSwitchTries && !ptc_; k -= stride, ++tries) {
+      std::vector<double> atK = state;
+      w_.robot().setArm(atK, arm, follow.q[k - i]);
+      w_.setRing(atK, path_[k]);
+      auto cands = candidates(k, atK, arm);
+      TANGLE_DEBUG_LOG("[depth %d] %s holds %s from %d to %d (%s); hand-off at %d: %zu candidates, best reach %d\n", depth,
+                       sideName(arm), g.name.c_str(), i, follow.last, follow.stop.c_str(), k, cands.size(),
+                       cands.empty() ? -1 : cands.front().follow.last);
+      for (auto& c : cands) {
+        if (ptc_) return std::nullopt;
+        if (c.follow.last < k + kMinProgress) break;  // sorted by reach: the rest are no better
+        Track h;
+        if (c.handoff) {
+          h = *c.handoff;
+        } else if (!handoff(h, arm, c, atK)) {
+          continue;
+        }
+        const std::vector<double> held = h.frames.back().state;
+        if (auto rest = continueFrom(k, c.arm, *c.grasp, held, c.follow, depth + 1)) {
+          FollowResult upToK = follow;
+          upToK.last = k;
+          upToK.q.resize(static_cast<size_t>(k - i + 1));
+          appendFollow(t, arm, i, upToK, state);
+          append(t, h);
+          ++t.switches;
+          append(t, *rest);
+          return t;
+        }
+        ++st_.backtracks;
+      }
+    }
+    if (lastFailure_.empty()) {
+      lastFailure_ = "dead end: no hand-off found after path step " + std::to_string(follow.last) + " (" + follow.stop + ")";
+      lastPhase_ = "handoff";
+    }
+    return std::nullopt;
+  }
+
+  // Grasp candidates at path[k] for the free arm(s), best (longest hold) first. `holder`: the
+  // arm now holding (its configuration in `state`), or none at the start.
+  std::vector<Candidate> candidates(int k, const std::vector<double>& state, std::optional<Side> holder) {
+    const auto t0 = Clock::now();
+    std::vector<Candidate> out;
+    const int end = static_cast<int>(path_.size()) - 1;
+    for (Side s : {Side::Right, Side::Left}) {
+      if (holder && s == *holder) continue;
+      for (const Grasp& g : w_.grasps()) {
+        if (ptc_) break;
+        ++st_.graspsEvaluated;
+        // IK from a few seeds (the arm is redundant: another elbow may clear what one hits).
+        std::vector<double> q;
+        bool found = false;
+        for (const ArmQ& seed : seeds(s, state, holder)) {
+          q = state;
+          w_.robot().setArm(q, s, seed);
+          if (!graspIk(w_, d_.get(), s, g, path_[k], q)) continue;
+          w_.robot().setFingers(q, s, g.closedFinger);
+          // Both hold at the hand-off (or only s at the start).
+          if (w_.checkFollow(q, holder ? std::optional<Side>() : std::optional<Side>(s), holder.has_value()).valid) {
+            found = true;
+            break;
+          }
+        }
+        if (!found) continue;
+        Candidate c{s, &g, q, {}, std::nullopt};
+        std::vector<double> alone = q;
+        if (holder) {
+          w_.robot().setArm(alone, *holder, rest(*holder));
+          w_.robot().setFingers(alone, *holder, Robot::kFingerOpen);
+        }
+        c.follow = followPath(w_, d_.get(), s, g, path_, k, end, alone);
+        if (c.follow.last < k) continue;
+        out.push_back(std::move(c));
+      }
+    }
+    st_.tGraspSearch += since(t0);
+    std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.follow.last > b.follow.last; });
+    if (out.size() > static_cast<size_t>(kCandidatesPerSwitch)) out.resize(kCandidatesPerSwitch);
+    if (o_.strategy == Strategy::Eager) {
+      // The paper's order: plan the arm for every feasible candidate, then rank by hold.
+      std::vector<Candidate> planned;
+      for (auto& c : out) {
+        if (ptc_) break;
+        Track h;
+        bool ok = holder ? handoff(h, *holder, c, state) : approach(h, c.arm, *c.grasp, state, c.state, kNone);
+        if (!ok) continue;
+        c.handoff = std::move(h);
+        planned.push_back(std::move(c));
+      }
+      return planned;
+    }
+    return out;
+  }
+
+  // Free arm `s` from its configuration in `from` to the grasp configuration in `graspState`:
+  // plan to the pre-grasp, approach along the tool axis, close. The ring is held by `holder`.
+  bool approach(Track& t, Side s, const Grasp& g, const std::vector<double>& from, const std::vector<double>& graspState,
+                int holder) {
+    std::vector<double> open = graspState;
+    w_.robot().setFingers(open, s, Robot::kFingerOpen);
+    // The approach line is a back-off line from the grasp, reversed: it ends exactly there.
+    auto line = backOff(s, open);
+    if (line.empty()) return fail("every approach line to the grasp is blocked or out of reach", "handoff");
+    std::reverse(line.begin(), line.end());
+    std::vector<double> moving = from;
+    w_.robot().setFingers(moving, s, Robot::kFingerOpen);
+    const auto t0 = Clock::now();
+    ++st_.armPlanningCalls;
+    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, o_.seed);
+    st_.tArmPlanning += p.planSeconds;
+    st_.tSimplify += p.simplifySeconds;
+    (void)t0;
+    if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, "handoff");
+    // Fingers open first (from wherever they were), then move, approach, close.
+    fingers(t, moving, s, w_.robot().fingers(from, s), Robot::kFingerOpen, holder, "approach");
+    for (const ArmQ& q : p.path) push(t, moving, s, q, holder, "approach");
+    for (const ArmQ& q : line) push(t, moving, s, q, holder, "approach");
+    const int closedHolder = holder == kNone ? holderOf(s) : kBoth;
+    fingers(t, moving, s, Robot::kFingerOpen, g.closedFinger, holder, "grasp");
+    t.frames.back().holder = closedHolder;
+    t.marks.push_back({t.frames.size() - 1, true, s, g.id});
+    return true;
+  }
+
+  // Ring held by `holder` at the switch; candidate c's arm takes it; the holder lets go and retreats.
+  bool handoff(Track& t, Side holder, const Candidate& c, const std::vector<double>& atK) {
+    std::vector<double> start = atK;  // the candidate arm is still at rest here
+    w_.robot().setArm(start, c.arm, rest(c.arm));
+    w_.robot().setFingers(start, c.arm, Robot::kFingerOpen);
+    if (!approach(t, c.arm, *c.grasp, start, c.state, holderOf(holder))) return false;
+    std::vector<double> both = t.frames.back().state;
+    // The old holder opens, backs off along its tool axis and goes to its rest pose.
+    t.marks.push_back({t.frames.size(), false, holder, -1});  // the first opening frame
+    fingers(t, both, holder, w_.robot().fingers(both, holder), Robot::kFingerOpen, holderOf(c.arm), "release");
+    std::vector<double> released = t.frames.back().state;
+    return retreat(t, holder, released, holderOf(c.arm));
+  }
+
+  // A straight tool line away from the grasp: along -approach first, then tilted toward the tube.
+  std::vector<ArmQ> backOff(Side s, const std::vector<double>& state) {
+    for (const auto& dir : kLineDirections) {
+      auto line = toolLine(w_, d_.get(), s, state, dir, kPreGraspDistance, kLineMaxDistance, false);
+      if (!line.empty()) return line;
+    }
+    return {};
+  }
+
+  bool retreat(Track& t, Side s, std::vector<double> state, int holder) {
+    auto back = backOff(s, state);
+    if (back.empty()) return fail("every back-off line from the grasp is blocked", "retreat");
+    for (const ArmQ& q : back) push(t, state, s, q, holder, "retreat");
+    ++st_.armPlanningCalls;
+    const ArmPlan p = planArmMotion(w_, s, state, back.back(), rest(s), ptc_, o_.seed);
+    st_.tArmPlanning += p.planSeconds;
+    st_.tSimplify += p.simplifySeconds;
+    if (!p.ok) return fail("arm planning to the rest pose failed: " + p.why, "retreat");
+    for (const ArmQ& q : p.path) push(t, state, s, q, holder, holder == kNone ? "rest" : "retreat");
+    return true;
+  }
+
+  bool finalRelease(Track& t, Side s, const Grasp& g) {
+    std::vector<double> state = t.frames.back().state;
+    t.marks.push_back({t.frames.size(), false, s, g.id});  // the first opening frame
+    fingers(t, state, s, g.closedFinger, Robot::kFingerOpen, kNone, "release");
+    if (!retreat(t, s, t.frames.back().state, kNone)) {
+      lastPhase_ = "final_release";
+      return false;
+    }
+    return true;
+  }
+
+  void appendFollow(Track& t, Side arm, int i, const FollowResult& f, std::vector<double> state) {
+    for (int k = i; k <= f.last; ++k) {
+      w_.robot().setArm(state, arm, f.q[k - i]);
+      w_.setRing(state, path_[k]);
+      t.frames.push_back({state, holderOf(arm), "ring"});
+    }
+  }
+
+  static int fingerSteps(double a, double b) { return std::max(1, static_cast<int>(std::ceil(std::abs(b - a) / kFingerStep))); }
+
+  void fingers(Track& t, std::vector<double>& state, Side s, double from, double to, int holder, const char* phase) {
+    const int n = fingerSteps(from, to);
+    for (int k = 1; k <= n; ++k) {
+      w_.robot().setFingers(state, s, from + (to - from) * k / n);
+      t.frames.push_back({state, holder, phase});
+    }
+  }
+
+  void push(Track& t, std::vector<double>& state, Side s, const ArmQ& q, int holder, const char* phase) {
+    w_.robot().setArm(state, s, q);
+    t.frames.push_back({state, holder, phase});
+  }
+
+  bool fail(std::string why, const char* phase) {
+    TANGLE_DEBUG_LOG("    fail (%s): %s\n", phase, why.c_str());
+    lastFailure_ = std::move(why);
+    lastPhase_ = phase;
+    return false;
+  }
+
+  const ManipWorld& w_;
+  std::vector<sim::Pose> path_;
+  const SolveOptions& o_;
+  ob::PlannerTerminationCondition ptc_;
+  SolveResult& st_;
+  sim::DataPtr d_;
+  std::array<ArmQ, 2> rest_{}, tucked_{};
+  std::string lastFailure_, lastPhase_;
+};
+
+}  // namespace
+
+SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
+  const auto t0 = Clock::now();
+  SolveResult res;
+  const double limit = o.timeLimit > 0 ? o.timeLimit : s.timeLimit;
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
+  ob::PlannerTerminationCondition ptc([deadline] { return Clock::now() >= deadline; });
+  auto fail = [&](std::string why, std::string phase) {
+    res.failure = std::move(why);
+    res.failedPhase = std::move(phase);
+    res.tTotal = since(t0);
+    return res;
+  };
+
+  // Level 1.
+  auto ringWorld = makeRingWorld(s);
+  checkScenarioPoses(s, *ringWorld);
+  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
+  RingPlannerParams params;
+  params.resolution = s.resolution;
+  RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
+  const RingQueryResult ring = ringPlanner.query(s.ringStart, s.ringGoal, ptc);
+  res.tRing = ring.seconds;
+  if (!ring.solved) return fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
+
+  // Level 2.
+  ManipWorld w(s, o.savedSceneXml);
+  std::vector<sim::Pose> path;
+  for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
+  res.startRing = path.front();
+  res.goalRing = path.back();
+  res.joints = w.robot().planJointNames();
+  Search search(w, path, o, ptc, res);
+  std::string why, phase;
+  const auto track = search.run(why, phase);
+  if (!track) return fail(why, phase);
+
+  // Frames -> samples with time stamps; marks -> events.
+  const std::vector<int> adr = w.robot().planQposAdr();
+  const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
+  double t = 0;
+  std::vector<double> prev;
+  sim::Pose prevRing;
+  for (size_t i = 0; i < track->frames.size(); ++i) {
+    const Frame& f = track->frames[i];
+    PlanSample sm;
+    for (int a : adr) sm.q.push_back(f.state[a]);
+    sm.ring = w.puzzle().ringPose(f.state);
+    if (i > 0) {
+      double dq = 0;
+      for (size_t k = 0; k < sm.q.size(); ++k) dq = std::max(dq, std::abs(sm.q[k] - prev[k]));
+      const double dr = (sm.ring.p - prevRing.p).norm() + radius * sim::angleBetween(sm.ring.q, prevRing.q);
+      t += std::max({dq / kJointSpeed, dr / kRingSpeed, kMinDt});
+    }
+    sm.t = t;
+    sm.holder = holderName(f.holder);
+    sm.phase = f.phase;
+    prev = sm.q;
+    prevRing = sm.ring;
+    res.samples.push_back(std::move(sm));
+  }
+  for (const Mark& m : track->marks) {
+    PlanEvent e;
+    e.t = res.samples[m.frame].t;
+    e.type = m.grasp ? "grasp" : "release";
+    e.arm = sideName(m.arm);
+    e.grasp = m.graspId;
+    res.events.push_back(e);
+  }
+  // A release event carries the id of the grasp it ends: the arm's last grasp before it.
+  for (size_t i = 0; i < res.events.size(); ++i)
+    if (res.events[i].type == "release")
+      for (size_t j = i; j-- > 0;)
+        if (res.events[j].type == "grasp" && res.events[j].arm == res.events[i].arm) {
+          res.events[i].grasp = res.events[j].grasp;
+          break;
+        }
+  for (auto& e : res.events) e.graspName = e.grasp >= 0 ? w.grasps()[e.grasp].name : "";
+  std::stable_sort(res.events.begin(), res.events.end(), [](const PlanEvent& a, const PlanEvent& b) { return a.t < b.t; });
+  res.graspSwitches = track->switches;
+  res.success = true;
+  res.tTotal = since(t0);
+  return res;
+}
+
+}  // namespace tangle::planner

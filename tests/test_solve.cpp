@@ -1,0 +1,104 @@
+// Level 2 end to end: `tangle solve` on all four problems, every plan replayed and re-checked by
+// the test-side validator (tests/plan_validator.hpp), which shares no code with the planner.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/plan_validator.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string src(const std::string& rel) { return std::string(TANGLE_SOURCE_DIR) + "/" + rel; }
+
+int solve(const std::string& problem, int seed, const fs::path& out, const std::string& extra = "") {
+  const std::string cmd = std::string(TANGLE_BINARY) + " solve " + src("scenarios/" + problem + ".yaml") +
+                          " --seed " + std::to_string(seed) + " --out " + out.string() + " " + extra + " > " +
+                          (out.string() + ".log") + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+bool topologyOf(const std::string& p, int a0, int b0, int a1, int b1) {
+  const bool oneHole = std::abs(a0) + std::abs(b0) == 1;
+  if (p == "takeout") return oneHole && a1 == 0 && b1 == 0;
+  if (p == "flipreinsert") return oneHole && a1 == -a0 && b1 == -b0;
+  if (p == "changehole") return oneHole && std::abs(a1) + std::abs(b1) == 1 && (a0 != 0) != (a1 != 0);
+  if (p == "centerhook") return std::abs(a0) == 1 && b0 == -a0 && a1 == -a0 && b1 == -b0;
+  return false;
+}
+
+fs::path tmpDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tangle_solve_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+class SolveProblem : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(SolveProblem, TenSeedsGiveValidPlans) {
+  const std::string p = GetParam();
+  int solved = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const fs::path out = tmpDir(p + std::to_string(seed));
+    const int rc = solve(p, seed, out);
+    std::ifstream log(out.string() + ".log");
+    const std::string text((std::istreambuf_iterator<char>(log)), {});
+    ASSERT_EQ(rc, 0) << p << " seed " << seed << ":\n" << text;
+    const auto r = plancheck::validate(out.string(), [&](int a0, int b0, int a1, int b1) { return topologyOf(p, a0, b0, a1, b1); });
+    EXPECT_TRUE(r.ok) << p << " seed " << seed << ": " << r.samples << " samples, worst penetration "
+                      << r.worstPenetration * 1e3 << " mm\n" << r.summary();
+    solved += r.ok;
+    fs::remove_all(out);
+    fs::remove(out.string() + ".log");
+  }
+  EXPECT_EQ(solved, 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllProblems, SolveProblem,
+                         ::testing::Values("takeout", "flipreinsert", "changehole", "centerhook"));
+
+TEST(SolveValidator, CatchesATeleportedRing) {
+  const fs::path out = tmpDir("teleport");
+  ASSERT_EQ(solve("takeout", 1, out), 0);
+  auto ok = [](int a0, int b0, int a1, int b1) { return topologyOf("takeout", a0, b0, a1, b1); };
+  const auto base = plancheck::validate(out.string(), ok);
+  ASSERT_TRUE(base.ok) << base.summary();
+  nlohmann::json plan = nlohmann::json::parse(std::ifstream(out / "plan.json"));
+  auto& s = plan["samples"][plan["samples"].size() / 2];
+  s["ring"][2] = s["ring"][2].get<double>() + 0.05;  // 5 cm up, out of the gripper
+  std::ofstream(out / "plan.json") << plan.dump();
+  const auto r = plancheck::validate(out.string(), ok);
+  EXPECT_FALSE(r.ok);
+  fs::remove_all(out);
+}
+
+TEST(Solve, SameSeedGivesIdenticalPlan) {
+  const fs::path a = tmpDir("detA"), b = tmpDir("detB");
+  ASSERT_EQ(solve("flipreinsert", 7, a), 0);
+  ASSERT_EQ(solve("flipreinsert", 7, b), 0);
+  std::ifstream fa(a / "plan.json"), fb(b / "plan.json");
+  const std::string ta((std::istreambuf_iterator<char>(fa)), {}), tb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_FALSE(ta.empty());
+  EXPECT_TRUE(ta == tb) << "plan.json differs between two runs with seed 7";
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Solve, ReportSaysWhichPhaseFailed) {
+  const fs::path out = tmpDir("fail");
+  // Far too little time: the solve must stop, exit 1 and say the time limit ended it.
+  const int rc = solve("centerhook", 1, out, "--time-limit 0.05");
+  EXPECT_EQ(rc, 1);
+  nlohmann::json rep = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_FALSE(rep["success"].get<bool>());
+  EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
+  EXPECT_LT(rep["time"]["total"].get<double>(), 0.05 * 1.1 + 0.5);
+  fs::remove_all(out);
+}
