@@ -9,5 +9,7 @@ void addSnapshotCommand(CLI::App& app);   // cmd_snapshot.cpp
 void addCheckCommand(CLI::App& app);      // cmd_check.cpp
 void addRoadmapCommand(CLI::App& app);    // cmd_roadmap.cpp
 void addRingCommand(CLI::App& app);       // cmd_ring.cpp
+void addRenderCommands(CLI::App& app);    // cmd_render.cpp: render, execute
+void addSolveCommand(CLI::App& app);      // cmd_solve.cpp
 
 }  // namespace tangle::apps

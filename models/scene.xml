@@ -34,9 +34,10 @@
     <joint name="hold_head_tilt" joint1="head_tilt_joint" polycoef="0 0 0 0 0"/>
     <!-- Grasps and supports for physics playback (sim/executor): switched on at run time with
          their anchor written from the current relative pose (m->eq_active, m->eq_data). -->
-    <weld name="grasp_right" body1="r_gripper_palm_link" body2="ring" active="false"/>
-    <weld name="grasp_left" body1="l_gripper_palm_link" body2="ring" active="false"/>
-    <weld name="ring_fixture" body1="ring" active="false"/>
+    <!-- Stiff welds: with the default solref the ring sags ~1 mm in a hold, more per re-weld. -->
+    <weld name="grasp_right" body1="r_gripper_palm_link" body2="ring" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>
+    <weld name="grasp_left" body1="l_gripper_palm_link" body2="ring" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>
+    <weld name="ring_fixture" body1="ring" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>
   </equality>
   <!-- qpos: torso, head pan/tilt, right arm (7), right fingers (4), left arm (7), left fingers (4),
        ring free joint (7). Arm poses from pr2_tuck_arms_action (../shared fact sheet, section 6):

@@ -1,0 +1,427 @@
+#include "sim/executor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "sim/collision.hpp"
+#include "sim/error.hpp"
+#include "sim/puzzle.hpp"
+#include "sim/world.hpp"
+
+namespace tangle::sim {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Body categories for the penetration report.
+enum Category { kOther = 0, kRobot, kRing, kCard, kObstacle };
+const char* categoryName(int c) {
+  switch (c) {
+    case kRobot: return "robot";
+    case kRing: return "ring";
+    case kCard: return "card";  // card and stand
+    case kObstacle: return "obstacle";
+    default: return "world";
+  }
+}
+
+struct Servo {
+  int planIndex = -1;  // index into Plan::joints
+  int qposAdr = -1, dofAdr = -1;
+  int actuator = -1;   // -1: joint not driven (finger followers)
+  double ffGain = 0;   // kv / kp for the velocity feed-forward
+  int group = 0;       // 0 right arm, 1 left arm, 2 right gripper, 3 left gripper
+};
+
+int actuatorOnJoint(const mjModel* m, int joint) {
+  for (int a = 0; a < m->nu; ++a)
+    if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == joint) return a;
+  return -1;
+}
+
+double feedForwardGain(const mjModel* m, int a) {
+  // <general biastype="affine" gainprm="kp" biasprm="0 -kp -kv">: force = kp·ctrl − kp·q − kv·q̇.
+  if (m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_biastype[a] != mjBIAS_AFFINE) return 0;
+  const double kp = m->actuator_gainprm[a * mjNGAIN];
+  const double kv = -m->actuator_biasprm[a * mjNBIAS + 2];
+  return kp > 0 && kv > 0 ? kv / kp : 0;
+}
+
+std::string geomLabel(const mjModel* m, int g) {
+  const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
+  const char* bn = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+  std::string s = gn ? gn : "geom " + std::to_string(g);
+  s += " (";
+  s += bn ? bn : "body " + std::to_string(m->geom_bodyid[g]);
+  return s + ")";
+}
+
+}  // namespace
+
+void weldAtCurrentPose(mjModel* m, const mjData* d, int eq) {
+  const int b1 = m->eq_obj1id[eq], b2 = m->eq_obj2id[eq];
+  const Pose p1 = Pose::fromMujoco(d->xpos + 3 * b1, d->xquat + 4 * b1);
+  const Pose p2 = Pose::fromMujoco(d->xpos + 3 * b2, d->xquat + 4 * b2);
+  // The anchor (where the position part acts) is the origin of the moving body: body2, unless
+  // body2 is the world. For a soft weld this matters: an anchor at the world origin, 1 m away,
+  // turns the weld's small angular compliance into millimetres of ring sag.
+  const Pose anchor = b2 == 0 ? p1 : p2;
+  const Eigen::Vector3d in2 = p2.inverse() * anchor.p, in1 = p1.inverse() * anchor.p;
+  const Eigen::Quaterniond rel = (p1.q.conjugate() * p2.q).normalized();  // body2 in body1's frame
+  mjtNum* data = m->eq_data + mjNEQDATA * eq;
+  for (int i = 0; i < 3; ++i) data[i] = in2[i];
+  for (int i = 0; i < 3; ++i) data[3 + i] = in1[i];
+  data[6] = rel.w();
+  data[7] = rel.x();
+  data[8] = rel.y();
+  data[9] = rel.z();
+  m->eq_active[eq] = 1;
+}
+
+nlohmann::json ExecutionResult::toJson() const {
+  using nlohmann::json;
+  json j;
+  j["format"] = "tangle-execution";
+  j["version"] = 1;
+  j["plan"] = plan;
+  j["model"] = model;
+  j["problem"] = problem;
+  j["passed"] = passed;
+  j["reasons"] = reasons;
+  j["final_ring"] = {{"pose", finalRing.toArray7()},
+                     {"goal", goalRing.toArray7()},
+                     {"position_error_m", finalPositionError},
+                     {"angle_error_rad", finalAngleError},
+                     {"max_position_error_m", options.maxFinalPosition},
+                     {"max_angle_error_rad", options.maxFinalAngle}};
+  json byCat = json::object();
+  for (const auto& [k, v] : penetrationByCategory) byCat[k] = v;
+  j["penetration"] = {{"max_depth_m", maxPenetration},
+                      {"max_allowed_m", options.maxPenetration},
+                      {"time_s", penetrationTime},
+                      {"pair", penetrationPair},
+                      {"by_category_m", byCat}};
+  json tr = json::object();
+  for (const GroupTracking& g : tracking)
+    tr[g.group] = {{"max_rad", g.maxError}, {"rms_rad", g.rmsError}, {"worst_joint", g.worstJoint},
+                   {"time_s", g.worstTime}};
+  j["tracking"] = tr;
+  json pj = json::object();
+  for (const auto& [k, v] : jointMaxError) pj[k] = v;
+  j["tracking_per_joint_max_rad"] = pj;
+  j["ring_deviation"] = {{"max_position_m", ringDeviation},
+                         {"position_sample", ringDeviationSample},
+                         {"max_angle_rad", ringDeviationAngle},
+                         {"angle_sample", ringDeviationAngleSample},
+                         {"max_allowed_position_m", options.maxRingDeviation},
+                         {"max_allowed_angle_rad", options.maxRingDeviationAngle}};
+  j["samples"] = samples;
+  j["events"] = events;
+  j["grasps"] = grasps;
+  j["releases"] = releases;
+  j["frames"] = frames;
+  j["steps"] = steps;
+  j["timestep_s"] = timestep;
+  j["sim_time_s"] = simTime;
+  j["wall_time_s"] = wallTime;
+  j["realtime_factor"] = wallTime > 0 ? simTime / wallTime : 0.0;
+  j["options"] = {{"gravity_compensation", options.gravityCompensation},
+                  {"velocity_feedforward", options.velocityFeedforward},
+                  {"settle_time_s", options.settleTime},
+                  {"frame_rate", options.frameRate}};
+  return j;
+}
+
+ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const ExecOptions& o, FrameSink* sink) {
+  const std::string planWhere = plan.path.empty() ? std::string("plan") : plan.path;
+  validatePlan(plan, planWhere, PlanCheckOptions{.checkSteps = false});
+  if (!(o.frameRate > 0) || !std::isfinite(o.frameRate))
+    throw InputError("execute", "frame rate", "must be a positive number");
+  if (!(o.settleTime >= 0) || !std::isfinite(o.settleTime))
+    throw InputError("execute", "settle time", "must be a non-negative number");
+
+  ModelPtr model = loadModel(sceneXml);
+  mjModel* m = model.get();
+  DataPtr data = makeData(m);
+  mjData* d = data.get();
+  const Puzzle puzzle = Puzzle::find(m, sceneXml);
+
+  // Joints and servos.
+  std::vector<Servo> servos;
+  std::vector<int> armDofs;
+  for (size_t k = 0; k < plan.joints.size(); ++k) {
+    const std::string& name = plan.joints[k];
+    const int jid = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (jid < 0) throw InputError(sceneXml, "joint '" + name + "'", "listed in the plan but not in the model");
+    Servo s;
+    s.planIndex = static_cast<int>(k);
+    s.qposAdr = m->jnt_qposadr[jid];
+    s.dofAdr = m->jnt_dofadr[jid];
+    const bool right = name[0] == 'r';
+    const bool arm = name.find("_gripper_") == std::string::npos;
+    s.group = arm ? (right ? 0 : 1) : (right ? 2 : 3);
+    const bool driven = arm || name.ends_with("_gripper_l_finger_joint");
+    if (driven) {
+      s.actuator = actuatorOnJoint(m, jid);
+      if (s.actuator < 0) throw InputError(sceneXml, "joint '" + name + "'", "has no actuator");
+      s.ffGain = o.velocityFeedforward ? feedForwardGain(m, s.actuator) : 0.0;
+    }
+    if (arm) armDofs.push_back(s.dofAdr);
+    servos.push_back(s);
+  }
+
+  const int eqGrasp[2] = {requireId(m, mjOBJ_EQUALITY, "grasp_right", sceneXml),
+                          requireId(m, mjOBJ_EQUALITY, "grasp_left", sceneXml)};
+  const int eqFixture = requireId(m, mjOBJ_EQUALITY, "ring_fixture", sceneXml);
+  for (int eq : {eqGrasp[0], eqGrasp[1], eqFixture}) {
+    if (m->eq_type[eq] != mjEQ_WELD)
+      throw InputError(sceneXml, std::string("equality '") + mj_id2name(m, mjOBJ_EQUALITY, eq) + "'",
+                       "is not a weld");
+    m->eq_active[eq] = 0;
+  }
+  const int palm[2] = {requireId(m, mjOBJ_BODY, "r_gripper_palm_link", sceneXml),
+                       requireId(m, mjOBJ_BODY, "l_gripper_palm_link", sceneXml)};
+
+  // Body categories and the hand bodies allowed to touch the ring while holding it.
+  std::vector<int> category(static_cast<size_t>(m->nbody), kOther);
+  const int robotRoot = mj_name2id(m, mjOBJ_BODY, "base_footprint");
+  if (robotRoot >= 0)
+    for (int b : subtreeBodies(m, robotRoot)) category[static_cast<size_t>(b)] = kRobot;
+  for (int b : subtreeBodies(m, puzzle.cardBody)) category[static_cast<size_t>(b)] = kCard;
+  category[static_cast<size_t>(puzzle.ringBody)] = kRing;
+  for (int b = 1; b < m->nbody; ++b) {
+    const char* n = mj_id2name(m, mjOBJ_BODY, b);
+    if (n && std::string(n).rfind("obstacle_", 0) == 0) category[static_cast<size_t>(b)] = kObstacle;
+  }
+  std::vector<char> hand[2];
+  for (int a = 0; a < 2; ++a) {
+    hand[a].assign(static_cast<size_t>(m->nbody), 0);
+    for (int b : subtreeBodies(m, palm[a])) hand[a][static_cast<size_t>(b)] = 1;
+  }
+
+  // Initial state: the home keyframe for unlisted joints, the plan's first sample, the start ring.
+  const int home = mj_name2id(m, mjOBJ_KEY, "home");
+  if (home >= 0) mj_resetDataKeyframe(m, d, home);
+  else mj_resetData(m, d);
+  const PlanSample& first = plan.samples.front();
+  for (const Servo& s : servos) d->qpos[s.qposAdr] = first.q[static_cast<size_t>(s.planIndex)];
+  plan.startRing.toMujoco(d->qpos + puzzle.ringQposAdr, d->qpos + puzzle.ringQposAdr + 3);
+  mju_zero(d->qvel, m->nv);
+  for (const Servo& s : servos)
+    if (s.actuator >= 0) d->ctrl[s.actuator] = first.q[static_cast<size_t>(s.planIndex)];
+  mj_forward(m, d);
+  if (plan.startSupport == RingSupport::Fixture) weldAtCurrentPose(m, d, eqFixture);
+
+  ExecutionResult r;
+  r.plan = plan.path;
+  r.model = sceneXml;
+  r.problem = plan.problem;
+  r.options = o;
+  r.options.disturbance = nullptr;
+  r.samples = static_cast<int>(plan.samples.size());
+  r.events = static_cast<int>(plan.events.size());
+  r.goalRing = plan.goalRing;
+  r.timestep = m->opt.timestep;
+
+  const double dt = m->opt.timestep;
+  const double tEnd = plan.duration() + o.settleTime;
+  const long nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
+  const int frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
+
+  std::vector<double> jointMax(servos.size(), 0.0), jointMaxTime(servos.size(), 0.0);
+  double groupSq[4] = {0, 0, 0, 0};
+  long groupN[4] = {0, 0, 0, 0};
+  std::map<std::pair<int, int>, double> byCat;
+  std::vector<double> qref(servos.size()), vref(servos.size());
+
+  Holder holder = Holder::None;
+  size_t nextEvent = 0, seg = 0, nextSample = 0;
+  int nextFrame = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  for (long step = 0; step <= nSteps; ++step) {
+    const double t = step * dt;
+    d->time = t;
+
+    // Events due now act from this step on (fresh kinematics for the weld anchors).
+    if (nextEvent < plan.events.size() && plan.events[nextEvent].t <= t + 1e-9) {
+      mj_kinematics(m, d);
+      while (nextEvent < plan.events.size() && plan.events[nextEvent].t <= t + 1e-9) {
+        const PlanEvent& e = plan.events[nextEvent++];
+        const int a = e.arm == Arm::Right ? 0 : 1;
+        if (e.type == EventType::Grasp) {
+          weldAtCurrentPose(m, d, eqGrasp[a]);
+          m->eq_active[eqFixture] = 0;
+          holder = holder == Holder::None ? (a == 0 ? Holder::Right : Holder::Left) : Holder::Both;
+          ++r.grasps;
+        } else {
+          m->eq_active[eqGrasp[a]] = 0;
+          holder = holder == Holder::Both ? (a == 0 ? Holder::Left : Holder::Right) : Holder::None;
+          ++r.releases;
+          if (holder == Holder::None && nextEvent == plan.events.size() &&
+              plan.goalSupport == RingSupport::Fixture)
+            weldAtCurrentPose(m, d, eqFixture);
+        }
+      }
+    }
+
+    // Reference at t: linear between samples, held before the first and after the last.
+    while (seg + 1 < plan.samples.size() && plan.samples[seg + 1].t <= t) ++seg;
+    const PlanSample& s0 = plan.samples[seg];
+    const bool inside = seg + 1 < plan.samples.size() && t >= s0.t;
+    for (size_t k = 0; k < servos.size(); ++k) {
+      const size_t pi = static_cast<size_t>(servos[k].planIndex);
+      if (!inside) {
+        qref[k] = s0.q[pi];
+        vref[k] = 0;
+        continue;
+      }
+      const PlanSample& s1 = plan.samples[seg + 1];
+      const double span = s1.t - s0.t;
+      const double u = span > 0 ? (t - s0.t) / span : 1.0;
+      qref[k] = s0.q[pi] + u * (s1.q[pi] - s0.q[pi]);
+      vref[k] = span > 0 ? (s1.q[pi] - s0.q[pi]) / span : 0.0;
+    }
+    for (size_t k = 0; k < servos.size(); ++k)
+      if (servos[k].actuator >= 0) d->ctrl[servos[k].actuator] = qref[k] + servos[k].ffGain * vref[k];
+
+    mj_step1(m, d);  // positions, velocities, contacts, qfrc_bias at time t
+
+    // Measurements at t.
+    for (size_t k = 0; k < servos.size(); ++k) {
+      const double err = std::abs(d->qpos[servos[k].qposAdr] - qref[k]);
+      if (err > jointMax[k]) {
+        jointMax[k] = err;
+        jointMaxTime[k] = t;
+      }
+      groupSq[servos[k].group] += err * err;
+      ++groupN[servos[k].group];
+    }
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& con = d->contact[c];
+      if (con.dist >= 0) continue;
+      const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+      bool allowed = false;
+      for (int a = 0; a < 2; ++a) {
+        if (!holds(holder, a == 0 ? Arm::Right : Arm::Left)) continue;
+        if ((hand[a][static_cast<size_t>(b1)] && b2 == puzzle.ringBody) ||
+            (hand[a][static_cast<size_t>(b2)] && b1 == puzzle.ringBody))
+          allowed = true;
+      }
+      if (allowed) continue;
+      const double depth = -con.dist;
+      int c1 = category[static_cast<size_t>(b1)], c2 = category[static_cast<size_t>(b2)];
+      if (c1 > c2) std::swap(c1, c2);
+      double& slot = byCat[{c1, c2}];
+      slot = std::max(slot, depth);
+      if (depth > r.maxPenetration) {
+        r.maxPenetration = depth;
+        r.penetrationTime = t;
+        r.penetrationPair = geomLabel(m, con.geom1) + " vs " + geomLabel(m, con.geom2);
+      }
+    }
+    while (nextSample < plan.samples.size() && plan.samples[nextSample].t <= t + 1e-9) {
+      const Pose ring = Pose::fromMujoco(d->xpos + 3 * puzzle.ringBody, d->xquat + 4 * puzzle.ringBody);
+      const PlanSample& ps = plan.samples[nextSample];
+      const double dp = (ring.p - ps.ring.p).norm(), da = angleBetween(ring.q, ps.ring.q);
+      if (dp > r.ringDeviation) {
+        r.ringDeviation = dp;
+        r.ringDeviationSample = static_cast<int>(nextSample);
+      }
+      if (da > r.ringDeviationAngle) {
+        r.ringDeviationAngle = da;
+        r.ringDeviationAngleSample = static_cast<int>(nextSample);
+      }
+      ++nextSample;
+    }
+    if (sink && nextFrame < frameCount && t >= nextFrame / o.frameRate - 1e-9) {
+      FrameInfo fi;
+      fi.m = m;
+      fi.d = d;
+      fi.problem = plan.problem;
+      fi.time = t;
+      fi.duration = tEnd;
+      fi.phase = s0.phase;
+      fi.holder = holder;
+      fi.graspCount = r.grasps;
+      fi.frameIndex = nextFrame;
+      fi.frameCount = frameCount;
+      sink->frame(fi);
+      ++nextFrame;
+    }
+    if (step == nSteps) break;  // the last state is measured, not advanced
+
+    if (o.gravityCompensation)
+      for (int dof : armDofs) d->qfrc_applied[dof] = d->qfrc_bias[dof];
+    if (o.disturbance) o.disturbance(m, d, t);
+    mj_step2(m, d);
+    ++r.steps;
+  }
+  if (sink) sink->finish();
+  r.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.simTime = static_cast<double>(r.steps) * dt;
+  r.frames = nextFrame;
+
+  // Verdict.
+  mj_forward(m, d);
+  r.finalRing = Pose::fromMujoco(d->xpos + 3 * puzzle.ringBody, d->xquat + 4 * puzzle.ringBody);
+  r.finalPositionError = (r.finalRing.p - plan.goalRing.p).norm();
+  r.finalAngleError = angleBetween(r.finalRing.q, plan.goalRing.q);
+  for (const auto& [k, v] : byCat)
+    r.penetrationByCategory.emplace_back(std::string(categoryName(k.first)) + "-" + categoryName(k.second), v);
+  const char* groupNames[4] = {"right_arm", "left_arm", "right_gripper", "left_gripper"};
+  for (int g = 0; g < 4; ++g) {
+    GroupTracking gt;
+    gt.group = groupNames[g];
+    bool any = false;
+    for (size_t k = 0; k < servos.size(); ++k) {
+      if (servos[k].group != g) continue;
+      any = true;
+      if (gt.worstJoint.empty() || jointMax[k] > gt.maxError) {
+        gt.maxError = jointMax[k];
+        gt.worstJoint = plan.joints[static_cast<size_t>(servos[k].planIndex)];
+        gt.worstTime = jointMaxTime[k];
+      }
+    }
+    if (!any) continue;
+    gt.rmsError = groupN[g] ? std::sqrt(groupSq[g] / static_cast<double>(groupN[g])) : 0.0;
+    r.tracking.push_back(gt);
+  }
+  for (size_t k = 0; k < servos.size(); ++k)
+    r.jointMaxError.emplace_back(plan.joints[static_cast<size_t>(servos[k].planIndex)], jointMax[k]);
+
+  if (r.finalPositionError > o.maxFinalPosition)
+    r.reasons.push_back("final ring position " + fmt("%.2f", r.finalPositionError * 1e3) + " mm from the goal (max " +
+                        fmt("%.2f", o.maxFinalPosition * 1e3) + " mm)");
+  if (r.finalAngleError > o.maxFinalAngle)
+    r.reasons.push_back("final ring orientation " + fmt("%.4f", r.finalAngleError) + " rad from the goal (max " +
+                        fmt("%.4f", o.maxFinalAngle) + " rad)");
+  if (r.maxPenetration > o.maxPenetration)
+    r.reasons.push_back("penetration " + fmt("%.2f", r.maxPenetration * 1e3) + " mm at t = " +
+                        fmt("%.3f", r.penetrationTime) + " s: " + r.penetrationPair + " (max " +
+                        fmt("%.2f", o.maxPenetration * 1e3) + " mm)");
+  if (r.ringDeviation > o.maxRingDeviation)
+    r.reasons.push_back("ring " + fmt("%.2f", r.ringDeviation * 1e3) + " mm off the plan's ring path at sample " +
+                        std::to_string(r.ringDeviationSample) + " (max " + fmt("%.2f", o.maxRingDeviation * 1e3) +
+                        " mm)");
+  if (r.ringDeviationAngle > o.maxRingDeviationAngle)
+    r.reasons.push_back("ring " + fmt("%.4f", r.ringDeviationAngle) + " rad off the plan's ring path at sample " +
+                        std::to_string(r.ringDeviationAngleSample) + " (max " +
+                        fmt("%.4f", o.maxRingDeviationAngle) + " rad)");
+  for (int k = 0; k < m->nq; ++k)
+    if (!std::isfinite(d->qpos[k])) {
+      r.reasons.push_back("the simulation diverged (non-finite qpos)");
+      break;
+    }
+  r.passed = r.reasons.empty();
+  return r;
+}
+
+}  // namespace tangle::sim

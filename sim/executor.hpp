@@ -1,0 +1,123 @@
+#pragma once
+// Physics playback of a plan (sim/plan.hpp) with mj_step, and its verdict (DIR/execution.json).
+//
+// What the executor does, per 2 ms physics step at time t:
+//  - Tracking: the 14 arm position servos get ctrl = q_plan(t) (linear interpolation between
+//    samples) plus a velocity feed-forward (kv/kp)·q̇_plan(t), so that the servo law
+//    kp·(ctrl − q) − kv·q̇ becomes kp·(q_plan − q) + kv·(q̇_plan − q̇): without it a PD servo with
+//    damping on q̇ alone lags a moving reference by kv·q̇/kp. Each gripper servo gets the plan's
+//    <s>_gripper_l_finger_joint value (the other finger joints follow by the model's couplings).
+//    The gains are the model's (models/pr2/README.md); nothing is retuned here.
+//  - Gravity compensation: the PR2 arms are spring-counterbalanced, the model is not, so after
+//    mj_step1 (which computes qfrc_bias at the current state) qfrc_applied = qfrc_bias on the
+//    arm dofs (gravity + Coriolis/centrifugal), then mj_step2. Finger dofs are not compensated.
+//  - Grasps: at a grasp event the weld `grasp_<arm>` (palm–ring) is switched on at the CURRENT
+//    relative pose (eq_data written from xpos/xquat); at a release it is switched off. The
+//    ring's support at the start/goal: "fixture" = weld `ring_fixture` (ring–world) on at the
+//    ring's current pose while no gripper holds it, "resting" = contact only.
+//    MuJoCo 2.2 switches equalities with m->eq_active (model, not data). The executor loads its
+//    own mjModel from the scene file, so toggling eq_active / writing eq_data there is safe.
+//  - Gravity is on (the model's option), nothing else in the model is changed.
+#include <mujoco/mujoco.h>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/plan.hpp"
+#include "sim/pose.hpp"
+
+namespace tangle::sim {
+
+// What a frame consumer gets: the state, and the text an overlay needs.
+struct FrameInfo {
+  const mjModel* m = nullptr;
+  const mjData* d = nullptr;
+  std::string problem;
+  double time = 0;          // simulated seconds
+  double duration = 0;      // simulated seconds of the whole run (plan + settle)
+  std::string phase;        // phase of the plan sample being played
+  Holder holder = Holder::None;
+  int graspCount = 0;       // grasp events so far
+  int frameIndex = 0;
+  int frameCount = 0;       // frames the whole run will produce
+};
+
+// Receives frames at ExecOptions::frameRate of simulated time (rendering lives in render/).
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void frame(const FrameInfo& info) = 0;
+  virtual void finish() {}  // after the last frame
+};
+
+// Called every physics step after mj_step1 and the executor's own ctrl/qfrc_applied, before
+// mj_step2; it may modify d (push the ring, add qfrc_applied, ...). The executor rewrites
+// qfrc_applied only on the arm dofs each step; anything else written there persists (MuJoCo
+// never clears it), xfrc_applied likewise.
+using Disturbance = std::function<void(const mjModel* m, mjData* d, double t)>;
+
+struct ExecOptions {
+  double frameRate = 30;          // frames per simulated second for the FrameSink
+  double settleTime = 0.5;        // physics seconds after the last sample before measuring
+  bool gravityCompensation = true;
+  bool velocityFeedforward = true;
+  // Verdict thresholds.
+  double maxFinalPosition = 0.005;        // m, final ring pose vs goal_ring
+  double maxFinalAngle = 0.05;            // rad
+  double maxPenetration = 0.001;          // m
+  double maxRingDeviation = 0.01;         // m, ring vs the plan's ring at every sample time
+  double maxRingDeviationAngle = 0.1;     // rad
+  Disturbance disturbance;
+};
+
+struct GroupTracking {
+  std::string group;        // right_arm, left_arm, right_gripper, left_gripper
+  double maxError = 0;      // rad
+  double rmsError = 0;      // rad, over steps and joints of the group
+  std::string worstJoint;
+  double worstTime = 0;
+};
+
+struct ExecutionResult {
+  bool passed = false;
+  std::vector<std::string> reasons;  // empty when passed
+  std::string plan, model, problem;
+
+  Pose finalRing, goalRing;
+  double finalPositionError = 0, finalAngleError = 0;
+
+  double maxPenetration = 0;         // m (positive = overlap)
+  double penetrationTime = 0;
+  std::string penetrationPair;       // "ring_seg03 (ring) vs card_top (card)"
+  std::vector<std::pair<std::string, double>> penetrationByCategory;  // "robot-ring" -> depth
+
+  std::vector<GroupTracking> tracking;
+  std::vector<std::pair<std::string, double>> jointMaxError;  // per plan joint
+
+  double ringDeviation = 0, ringDeviationAngle = 0;
+  int ringDeviationSample = -1, ringDeviationAngleSample = -1;
+
+  int samples = 0, events = 0, grasps = 0, releases = 0, frames = 0;
+  long steps = 0;
+  double timestep = 0, simTime = 0, wallTime = 0;
+  ExecOptions options;
+
+  nlohmann::json toJson() const;
+};
+
+// Plays `plan` on the model in `sceneXml`. Throws InputError when the plan does not fit the
+// model (a joint, actuator or weld missing). The verdict is in the result, not an exception.
+ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const ExecOptions& options = {},
+                        FrameSink* sink = nullptr);
+
+// Writes eq_data of weld `eq` so that the weld holds body1 and body2 at their current relative
+// pose (d->xpos / d->xquat must be up to date), and activates it. MuJoCo 2.2 layout: [0..2]
+// anchor in body2's frame, [3..5] the same point in body1's frame, [6..9] the orientation of
+// body2 in body1's frame (q1⁻¹·q2), [10] torquescale (kept). The anchor is the origin of body2
+// (body1 if body2 is the world), i.e. the ring's centre for all three scene welds.
+void weldAtCurrentPose(mjModel* m, const mjData* d, int eq);
+
+}  // namespace tangle::sim
