@@ -298,8 +298,7 @@ class Search {
 
   // Ring held by `holder` at the switch; candidate c's arm takes it; the holder lets go and retreats.
   bool handoff(Track& t, Side holder, const Candidate& c, const std::vector<double>& atK) {
-    std::vector<double> start = atK;  // the candidate arm is still at rest here
-    w_.robot().setArm(start, c.arm, rest(c.arm));
+    std::vector<double> start = atK;  // the candidate arm is still at its rest pose here
     w_.robot().setFingers(start, c.arm, Robot::kFingerOpen);
     if (!approach(t, c.arm, *c.grasp, start, c.state, holderOf(holder))) return false;
     std::vector<double> both = t.frames.back().state;
@@ -421,8 +420,15 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   const auto track = search.run(why, phase);
   if (!track) return fail(why, phase);
 
-  // Frames -> samples with time stamps; marks -> events.
+  // Frames -> samples with time stamps; marks -> events. Continuous joints are unwrapped: the
+  // search may reach a pose as q + 2 pi k, the same configuration, but the output must not jump.
   const std::vector<int> adr = w.robot().planQposAdr();
+  std::vector<bool> continuous(adr.size(), false);
+  for (Side sd : {Side::Right, Side::Left})
+    for (int k = 0; k < 7; ++k)
+      if (w.robot().arm(sd).continuous[k])
+        for (size_t j = 0; j < adr.size(); ++j)
+          if (adr[j] == w.robot().arm(sd).qposAdr[k]) continuous[j] = true;
   const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
   double t = 0;
   std::vector<double> prev;
@@ -431,6 +437,9 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
     const Frame& f = track->frames[i];
     PlanSample sm;
     for (int a : adr) sm.q.push_back(f.state[a]);
+    if (i > 0)
+      for (size_t k = 0; k < sm.q.size(); ++k)
+        if (continuous[k]) sm.q[k] = prev[k] + std::remainder(sm.q[k] - prev[k], 2 * M_PI);
     sm.ring = w.puzzle().ringPose(f.state);
     if (i > 0) {
       double dq = 0;
