@@ -1,6 +1,12 @@
-// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] --out DIR`:
+// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] --out DIR
+//  [--execute [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]... [--no-replan]
+//   [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
 // (docs/plan-format.md). Exit 1 when no plan was found (report.json says which phase and why).
+// --execute then plays the plan in physics (sim/executor.hpp) with the disturbances, replanning
+// from the current state when one throws the run off the plan (docs/robustness.md); writes
+// DIR/execution.json (and DIR/executed_plan.json, the spliced plan, after a replan) and exits 1
+// when the verdict fails.
 #include <nlohmann/json.hpp>
 #include <ompl/util/RandomNumbers.h>
 
@@ -9,8 +15,11 @@
 #include <fstream>
 
 #include "apps/commands.hpp"
+#include "planner/manipulation/replan.hpp"
 #include "planner/manipulation/two_level.hpp"
 #include "sim/error.hpp"
+#include "sim/executor.hpp"
+#include "sim/plan.hpp"
 
 namespace tangle::apps {
 namespace {
@@ -19,6 +28,9 @@ struct SolveArgs {
   std::string scenario, out, strategy = "lazy";
   std::uint64_t seed = 1;
   double timeLimit = -1;
+  bool execute = false, noReplan = false;
+  std::vector<std::string> disturb;
+  double replanTimeLimit = 15;
 };
 
 void writeJson(const std::string& path, const nlohmann::json& j) {
@@ -36,6 +48,9 @@ int run(const SolveArgs& a) {
   if (a.strategy == "lazy") o.strategy = planner::Strategy::Lazy;
   else if (a.strategy == "eager") o.strategy = planner::Strategy::Eager;
   else throw InputError("command line", "--strategy", "must be lazy or eager, not '" + a.strategy + "'");
+  std::vector<sim::DisturbanceSpec> disturbances;
+  for (const std::string& d : a.disturb) disturbances.push_back(sim::parseDisturbance(d));
+  if (!disturbances.empty() && !a.execute) throw InputError("command line", "--disturb", "needs --execute");
   const planner::Scenario s = planner::loadScenario(a.scenario);
   std::filesystem::create_directories(a.out);
   o.seed = a.seed;
@@ -51,7 +66,7 @@ int run(const SolveArgs& a) {
       {"scenario", a.scenario}, {"problem", planner::problemName(s.problem)}, {"seed", a.seed},
       {"strategy", a.strategy},
       {"time", {{"total", r.tTotal}, {"ring_planning", r.tRing}, {"grasp_search", r.tGraspSearch},
-                {"arm_planning", r.tArmPlanning}, {"simplification", r.tSimplify}}},
+                {"arm_planning", r.tArmPlanning}, {"simplification", r.tSimplify}, {"setup", r.tSetup}}},
       {"arm_planning_calls", r.armPlanningCalls}, {"grasp_switches", r.graspSwitches},
       {"grasps_evaluated", r.graspsEvaluated}, {"backtracks", r.backtracks},
       {"samples", r.samples.size()}, {"motion_seconds", r.samples.empty() ? 0.0 : r.samples.back().t}};
@@ -80,7 +95,34 @@ int run(const SolveArgs& a) {
               "%zu samples, %.1f s of motion -> %s\n",
               s.name.c_str(), r.tTotal, r.tRing * 1e3, r.tGraspSearch, r.tArmPlanning, r.armPlanningCalls, r.graspSwitches,
               r.samples.size(), r.samples.back().t, a.out.c_str());
-  return 0;
+  if (!a.execute) return 0;
+
+  // Physics playback, with disturbances and replanning.
+  sim::ExecOptions eo;
+  eo.disturbances = disturbances;
+  if (!a.noReplan) {
+    planner::SolveOptions ro = o;
+    ro.timeLimit = a.replanTimeLimit;
+    eo.replanner = planner::makeReplanner(s, ro);
+  }
+  const sim::Plan played = sim::readPlan(a.out + "/plan.json");
+  const sim::ExecutionResult ex = sim::execute(played, a.out + "/scene.xml", eo, nullptr);
+  writeJson(a.out + "/execution.json", ex.toJson());
+  if (!ex.replans.empty()) {
+    sim::Plan spliced = ex.executed;
+    spliced.model = "scene.xml";
+    writeJson(a.out + "/executed_plan.json", sim::planToJson(spliced));
+  }
+  std::printf("%s: execution %s — final ring %.2f mm / %.4f rad from the goal, penetration %.2f mm, ring path deviation "
+              "%.2f mm; %.2f s simulated in %.2f s; %zu disturbance(s), %zu replan(s)\n",
+              s.name.c_str(), ex.passed ? "PASSED" : "FAILED", ex.finalPositionError * 1e3, ex.finalAngleError,
+              ex.maxPenetration * 1e3, ex.ringDeviation * 1e3, ex.simTime, ex.wallTime, ex.disturbancesApplied.size(),
+              ex.replans.size());
+  for (const auto& rp : ex.replans)
+    std::printf("  replan at t = %.2f s (%s): %s in %.2f s%s%s\n", rp.t, rp.reason.c_str(), rp.success ? "ok" : "FAILED",
+                rp.seconds, rp.success ? "" : ": ", rp.failure.c_str());
+  for (const std::string& why : ex.reasons) std::printf("  - %s\n", why.c_str());
+  return ex.passed ? 0 : 1;
 }
 
 }  // namespace
@@ -95,6 +137,12 @@ void addSolveCommand(CLI::App& app) {
       ->check(CLI::Validator([](std::string& v) { return std::stod(v) > 0 ? "" : "must be a positive number of seconds"; },
                              "SECONDS"));
   cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_flag("--execute", a->execute, "play the plan in physics; writes DIR/execution.json, exit 1 if it fails");
+  cmd->add_option("--disturb", a->disturb,
+                  "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m); repeatable");
+  cmd->add_flag("--no-replan", a->noReplan, "with --execute: apply disturbances but do not replan");
+  cmd->add_option("--replan-time-limit", a->replanTimeLimit, "seconds per replan (default 15)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([a] {
     const int rc = run(*a);
     if (rc) throw CLI::RuntimeError(rc);

@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
-# Set-up command (1): install the Debian packages, build, and run the main job.
+# Set-up command (1): install the Debian packages, build, and run the main job: check the
+# models, a quick benchmark of the four problems (the paper's Table I beside ours), and one
+# solution executed in physics and filmed (out/takeout/video.mp4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ "$(id -u)" -eq 0 ] && bash scripts/install-deps.sh
 bash scripts/build.sh
-build=${TANGLE_BUILD:-build}
+bin=${TANGLE_BUILD:-build}/bin
 mkdir -p out
-"$build/bin/tangle" check models/scene.xml
-"$build/bin/tangle" check models/puzzle/ring_card.xml
-"$build/bin/tangle" snapshot models/scene.xml out/scene.png --key home --camera overview --size 1280x720
+"$bin/tangle" check models/scene.xml
+"$bin/tangle" roadmap info scenarios/roadmaps/ring_card.yaml --verify
+"$bin/tangle" snapshot models/scene.xml out/scene.png --key home --camera overview --size 1280x720
+"$bin/tangle-bench" --problems all --runs 3 --strategy lazy --jobs 2 --execute --out out/bench
+"$bin/tangle" solve scenarios/takeout.yaml --seed 1 --out out/takeout
+"$bin/tangle" render out/takeout --size 640x480
+echo "table: out/bench/table.md   video: out/takeout/video.mp4"

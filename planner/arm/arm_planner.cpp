@@ -178,7 +178,7 @@ std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vecto
   mju_copy(d->qpos, state.data(), m->nq);
   mj_kinematics(m, d);
   const sim::Pose from = toolPose(d, arm);
-  constexpr double kStep = 0.0005;
+  constexpr double kStep = 0.001;  // IK every mm; the sweep check subdivides in joint space
   std::vector<ArmQ> out{w.robot().getArm(state, side)};
   IkOptions o;
   o.maxIterations = 30;

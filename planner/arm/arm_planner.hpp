@@ -37,7 +37,7 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
                       const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed);
 
 // Straight line of the tool from its pose at `state` along `dirInTool` (unit, in the tool's own
-// frame; x is the approach axis): IK every 0.5 mm, states checked at 0.5 mm clearance for the
+// frame; x is the approach axis): IK every 1 mm, states checked at 0.5 mm clearance for the
 // moving arm every kFineSweepStep. It goes at least `minDist` and then on until a state is clear
 // by the transit clearance (where a free motion may start), at most `maxDist`. Empty on failure.
 std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vector<double> state,

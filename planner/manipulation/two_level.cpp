@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <thread>
 
 #include "planner/arm/arm_planner.hpp"
 #include "planner/grasp/follower.hpp"
@@ -36,6 +37,7 @@ constexpr int kCandidatesPerSwitch = 6;     // best candidates tried (then backt
 constexpr double kJointSpeed = 0.6;         // rad/s, for the plan's time stamps
 constexpr double kRingSpeed = 0.04;         // m/s
 constexpr double kMinDt = 0.004;            // s
+constexpr int kWorkers = 2;                 // threads for grasp-candidate evaluation (2-core machines)
 
 // TANGLE_DEBUG=1 prints the grasp search as it goes (stderr).
 bool debugOn() {
@@ -85,6 +87,7 @@ class Search {
   Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o, ob::PlannerTerminationCondition ptc,
          SolveResult& stats)
       : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(sim::makeData(w.model())) {
+    for (int t = 1; t < kWorkers; ++t) workerData_.push_back(sim::makeData(w.model()));
     for (Side s : {Side::Right, Side::Left}) {
       rest_[static_cast<int>(s)] = w.robot().keyArm("side", s);
       tucked_[static_cast<int>(s)] = w.robot().keyArm("tucked", s);
@@ -104,6 +107,67 @@ class Search {
       phase = "first_grasp";
       return std::nullopt;
     }
+    return firstGrasp(state, failure, phase);
+  }
+
+  // Replanning: the track from `st` (the ring at path[0]) to the goal, or nullopt.
+  std::optional<Track> resume(const ResumeState& st, std::string& failure, std::string& phase) {
+    std::vector<double> state = st.qpos;
+    w_.setRing(state, path_.front());
+    if (st.holder == "none") return firstGrasp(state, failure, phase);
+    const bool both = st.holder == "both";
+    const Side arm = (both ? st.primary : st.holder) == "left" ? Side::Left : Side::Right;
+    const int gid = st.grasp[static_cast<int>(arm)];
+    if (gid < 0 || gid >= static_cast<int>(w_.grasps().size())) {
+      failure = std::string("the ") + sideName(arm) + " gripper holds the ring but its grasp id is unknown";
+      phase = "resume";
+      return std::nullopt;
+    }
+    Track t;
+    t.frames.push_back({state, both ? kBoth : holderOf(arm), both ? "handoff" : "ring"});
+    if (both) {  // the other arm lets go and retreats, as at the end of a hand-off
+      const Side o = other(arm);
+      t.marks.push_back({t.frames.size(), false, o, st.grasp[static_cast<int>(o)]});
+      fingers(t, state, o, w_.robot().fingers(state, o), Robot::kFingerOpen, holderOf(arm), "release");
+      if (!retreat(t, o, t.frames.back().state, holderOf(arm))) {
+        failure = lastFailure_;
+        phase = "retreat";
+        return std::nullopt;
+      }
+      state = t.frames.back().state;
+    }
+    // The holder keeps the ring where it really is in the hand: its actual tool-to-ring transform.
+    Grasp actual = w_.grasps()[static_cast<size_t>(gid)];
+    mju_copy(d_->qpos, state.data(), w_.model()->nq);
+    mj_kinematics(w_.model(), d_.get());
+    actual.ringToTool = path_.front().inverse() * toolPose(d_.get(), w_.robot().arm(arm));
+    w_.robot().setFingers(state, arm, actual.closedFinger);
+    const int end = static_cast<int>(path_.size()) - 1;
+    const FollowResult follow = followPath(w_, d_.get(), arm, actual, path_, 0, end, state);
+    if (follow.last < 0) {
+      failure = "the " + std::string(sideName(arm)) + " gripper cannot hold the ring at its current pose: " + follow.stop;
+      phase = "resume";
+      return std::nullopt;
+    }
+    // The first follow frame is the current state again (already in t).
+    Track rest;
+    if (auto r = continueFrom(0, arm, actual, state, follow, 0, true)) {
+      rest = std::move(*r);
+    } else {
+      failure = ptc_ ? "time limit reached" : lastFailure_.empty() ? "no grasp sequence carries the ring to the goal" : lastFailure_;
+      phase = ptc_ ? "time_limit" : lastPhase_.empty() ? "grasp_search" : lastPhase_;
+      return std::nullopt;
+    }
+    if (!rest.frames.empty()) {
+      rest.frames.erase(rest.frames.begin());
+      for (Mark& m : rest.marks) m.frame = m.frame > 0 ? m.frame - 1 : 0;
+    }
+    append(t, rest);
+    return t;
+  }
+
+ private:
+  std::optional<Track> firstGrasp(const std::vector<double>& state, std::string& failure, std::string& phase) {
     // First grasp: either arm, any grasp, from the rest pose; the ring sits on its fixture.
     auto cands = candidates(0, state, std::nullopt);
     if (cands.empty()) {
@@ -132,7 +196,6 @@ class Search {
     return std::nullopt;
   }
 
- private:
   const ArmQ& rest(Side s) const { return rest_[static_cast<int>(s)]; }
 
   // IK seeds for arm s: its rest pose, the holder's configuration mirrored onto s (the mirror
@@ -162,7 +225,7 @@ class Search {
   // Holder `arm` has the ring at path[i] (its grasp configuration in `state`); `follow` is its
   // hold from i. Returns the rest of the track, or nullopt at a dead end.
   std::optional<Track> continueFrom(int i, Side arm, const Grasp& g, const std::vector<double>& state,
-                                    const FollowResult& follow, int depth) {
+                                    const FollowResult& follow, int depth, bool handoffAtStart = false) {
     const int end = static_cast<int>(path_.size()) - 1;
     Track t;
     if (follow.last == end) {
@@ -172,7 +235,9 @@ class Search {
     }
     // Hand-off points: the end of this hold, then earlier ones.
     const int stride = std::max(kSwitchBackoff, (follow.last - i) / kSwitchTries);
-    for (int k = follow.last, tries = 0; k > i && tries < kSwitchTries && !ptc_; k -= stride, ++tries) {
+    // (Replanning: a holder that cannot carry the ring even one step may hand it off at once.)
+    const int lowest = handoffAtStart && follow.last == i ? i - 1 : i;
+    for (int k = follow.last, tries = 0; k > lowest && tries < kSwitchTries && !ptc_; k -= stride, ++tries) {
       std::vector<double> atK = state;
       w_.robot().setArm(atK, arm, follow.q[k - i]);
       w_.setRing(atK, path_[k]);
@@ -214,39 +279,29 @@ class Search {
   // arm now holding (its configuration in `state`), or none at the start.
   std::vector<Candidate> candidates(int k, const std::vector<double>& state, std::optional<Side> holder) {
     const auto t0 = Clock::now();
-    std::vector<Candidate> out;
     const int end = static_cast<int>(path_.size()) - 1;
-    for (Side s : {Side::Right, Side::Left}) {
-      if (holder && s == *holder) continue;
-      for (const Grasp& g : w_.grasps()) {
-        if (ptc_) break;
-        ++st_.graspsEvaluated;
-        // IK from a few seeds (the arm is redundant: another elbow may clear what one hits).
-        std::vector<double> q;
-        bool found = false;
-        for (const ArmQ& seed : seeds(s, state, holder)) {
-          q = state;
-          w_.robot().setArm(q, s, seed);
-          if (!graspIk(w_, d_.get(), s, g, path_[k], q)) continue;
-          w_.robot().setFingers(q, s, g.closedFinger);
-          // Both hold at the hand-off (or only s at the start).
-          if (w_.checkFollow(q, holder ? std::optional<Side>() : std::optional<Side>(s), holder.has_value()).valid) {
-            found = true;
-            break;
-          }
-        }
-        if (!found) continue;
-        Candidate c{s, &g, q, {}, std::nullopt};
-        std::vector<double> alone = q;
-        if (holder) {
-          w_.robot().setArm(alone, *holder, rest(*holder));
-          w_.robot().setFingers(alone, *holder, Robot::kFingerOpen);
-        }
-        c.follow = followPath(w_, d_.get(), s, g, path_, k, end, alone);
-        if (c.follow.last < k) continue;
-        out.push_back(std::move(c));
+    std::vector<std::pair<Side, const Grasp*>> jobs;
+    for (Side s : {Side::Right, Side::Left})
+      if (!holder || s != *holder)
+        for (const Grasp& g : w_.grasps()) jobs.emplace_back(s, &g);
+    // Candidates are independent: evaluate them on kWorkers threads (one mjData each; the
+    // collision checkers are thread-safe) and collect them in job order, so the result does not
+    // depend on the thread count.
+    std::vector<std::optional<Candidate>> results(jobs.size());
+    auto work = [&](size_t first, mjData* d) {
+      for (size_t j = first; j < jobs.size(); j += kWorkers) {
+        if (ptc_) return;
+        results[j] = evaluate(jobs[j].first, *jobs[j].second, k, end, state, holder, d);
       }
-    }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < kWorkers; ++t) pool.emplace_back(work, static_cast<size_t>(t), workerData_[t - 1].get());
+    work(0, d_.get());
+    for (auto& th : pool) th.join();
+    std::vector<Candidate> out;
+    st_.graspsEvaluated += static_cast<int>(jobs.size());
+    for (auto& r : results)
+      if (r) out.push_back(std::move(*r));
     st_.tGraspSearch += since(t0);
     std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.follow.last > b.follow.last; });
     if (out.size() > static_cast<size_t>(kCandidatesPerSwitch)) out.resize(kCandidatesPerSwitch);
@@ -264,6 +319,34 @@ class Search {
       return planned;
     }
     return out;
+  }
+
+  std::optional<Candidate> evaluate(Side s, const Grasp& g, int k, int end, const std::vector<double>& state,
+                                    std::optional<Side> holder, mjData* d) const {
+    // IK from a few seeds (the arm is redundant: another elbow may clear what one hits).
+    std::vector<double> q;
+    bool found = false;
+    for (const ArmQ& seed : seeds(s, state, holder)) {
+      q = state;
+      w_.robot().setArm(q, s, seed);
+      if (!graspIk(w_, d, s, g, path_[k], q)) continue;
+      w_.robot().setFingers(q, s, g.closedFinger);
+      // Both hold at the hand-off (or only s at the start).
+      if (w_.checkFollow(q, holder ? std::optional<Side>() : std::optional<Side>(s), holder.has_value()).valid) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) return std::nullopt;
+    Candidate c{s, &g, q, {}, std::nullopt};
+    std::vector<double> alone = q;
+    if (holder) {
+      w_.robot().setArm(alone, *holder, rest(*holder));
+      w_.robot().setFingers(alone, *holder, Robot::kFingerOpen);
+    }
+    c.follow = followPath(w_, d, s, g, path_, k, end, alone);
+    if (c.follow.last < k) return std::nullopt;
+    return c;
   }
 
   // Free arm `s` from its configuration in `from` to the grasp configuration in `graspState`:
@@ -378,11 +461,73 @@ class Search {
   ob::PlannerTerminationCondition ptc_;
   SolveResult& st_;
   sim::DataPtr d_;
+  std::vector<sim::DataPtr> workerData_;
   std::array<ArmQ, 2> rest_{}, tucked_{};
   std::string lastFailure_, lastPhase_;
 };
 
 }  // namespace
+
+// Frames -> the result's samples and events (t from 0). `initialGrasp` (right, left): grasps held
+// when the track begins (replanning), or null.
+static void toResult(const Track& track, const ManipWorld& w, SolveResult& res, const int* initialGrasp) {
+  // Frames -> samples with time stamps; marks -> events. Continuous joints are unwrapped: the
+  // search may reach a pose as q + 2 pi k, the same configuration, but the output must not jump.
+  const std::vector<int> adr = w.robot().planQposAdr();
+  std::vector<bool> continuous(adr.size(), false);
+  for (Side sd : {Side::Right, Side::Left})
+    for (int k = 0; k < 7; ++k)
+      if (w.robot().arm(sd).continuous[k])
+        for (size_t j = 0; j < adr.size(); ++j)
+          if (adr[j] == w.robot().arm(sd).qposAdr[k]) continuous[j] = true;
+  const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
+  double t = 0;
+  std::vector<double> prev;
+  sim::Pose prevRing;
+  for (size_t i = 0; i < track.frames.size(); ++i) {
+    const Frame& f = track.frames[i];
+    PlanSample sm;
+    for (int a : adr) sm.q.push_back(f.state[a]);
+    if (i > 0)
+      for (size_t k = 0; k < sm.q.size(); ++k)
+        if (continuous[k]) sm.q[k] = prev[k] + std::remainder(sm.q[k] - prev[k], 2 * M_PI);
+    sm.ring = w.puzzle().ringPose(f.state);
+    if (i > 0) {
+      double dq = 0;
+      for (size_t k = 0; k < sm.q.size(); ++k) dq = std::max(dq, std::abs(sm.q[k] - prev[k]));
+      const double dr = (sm.ring.p - prevRing.p).norm() + radius * sim::angleBetween(sm.ring.q, prevRing.q);
+      t += std::max({dq / kJointSpeed, dr / kRingSpeed, kMinDt});
+    }
+    sm.t = t;
+    sm.holder = holderName(f.holder);
+    sm.phase = f.phase;
+    prev = sm.q;
+    prevRing = sm.ring;
+    res.samples.push_back(std::move(sm));
+  }
+  for (const Mark& m : track.marks) {
+    PlanEvent e;
+    e.t = res.samples[m.frame].t;
+    e.type = m.grasp ? "grasp" : "release";
+    e.arm = sideName(m.arm);
+    e.grasp = m.graspId;
+    res.events.push_back(e);
+  }
+  // A release event carries the id of the grasp it ends: the arm's last grasp before it.
+  for (size_t i = 0; i < res.events.size(); ++i)
+    if (res.events[i].type == "release")
+      for (size_t j = i; j-- > 0;)
+        if (res.events[j].type == "grasp" && res.events[j].arm == res.events[i].arm) {
+          res.events[i].grasp = res.events[j].grasp;
+          break;
+        }
+  // (Replanning: a release by an arm that held the ring when the plan began.)
+  if (initialGrasp)
+    for (auto& e : res.events)
+      if (e.type == "release" && e.grasp < 0) e.grasp = initialGrasp[e.arm == "left" ? 1 : 0];
+  for (auto& e : res.events) e.graspName = e.grasp >= 0 ? w.grasps()[e.grasp].name : "";
+  std::stable_sort(res.events.begin(), res.events.end(), [](const PlanEvent& a, const PlanEvent& b) { return a.t < b.t; });
+}
 
 SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   const auto t0 = Clock::now();
@@ -404,12 +549,15 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   RingPlannerParams params;
   params.resolution = s.resolution;
   RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
+  res.tSetup = since(t0);
   const RingQueryResult ring = ringPlanner.query(s.ringStart, s.ringGoal, ptc);
   res.tRing = ring.seconds;
   if (!ring.solved) return fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
 
   // Level 2.
+  const auto tw = Clock::now();
   ManipWorld w(s, o.savedSceneXml);
+  res.tSetup += since(tw);
   std::vector<sim::Pose> path;
   for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
   res.startRing = path.front();
@@ -420,58 +568,56 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   const auto track = search.run(why, phase);
   if (!track) return fail(why, phase);
 
-  // Frames -> samples with time stamps; marks -> events. Continuous joints are unwrapped: the
-  // search may reach a pose as q + 2 pi k, the same configuration, but the output must not jump.
-  const std::vector<int> adr = w.robot().planQposAdr();
-  std::vector<bool> continuous(adr.size(), false);
-  for (Side sd : {Side::Right, Side::Left})
-    for (int k = 0; k < 7; ++k)
-      if (w.robot().arm(sd).continuous[k])
-        for (size_t j = 0; j < adr.size(); ++j)
-          if (adr[j] == w.robot().arm(sd).qposAdr[k]) continuous[j] = true;
-  const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
-  double t = 0;
-  std::vector<double> prev;
-  sim::Pose prevRing;
-  for (size_t i = 0; i < track->frames.size(); ++i) {
-    const Frame& f = track->frames[i];
-    PlanSample sm;
-    for (int a : adr) sm.q.push_back(f.state[a]);
-    if (i > 0)
-      for (size_t k = 0; k < sm.q.size(); ++k)
-        if (continuous[k]) sm.q[k] = prev[k] + std::remainder(sm.q[k] - prev[k], 2 * M_PI);
-    sm.ring = w.puzzle().ringPose(f.state);
-    if (i > 0) {
-      double dq = 0;
-      for (size_t k = 0; k < sm.q.size(); ++k) dq = std::max(dq, std::abs(sm.q[k] - prev[k]));
-      const double dr = (sm.ring.p - prevRing.p).norm() + radius * sim::angleBetween(sm.ring.q, prevRing.q);
-      t += std::max({dq / kJointSpeed, dr / kRingSpeed, kMinDt});
-    }
-    sm.t = t;
-    sm.holder = holderName(f.holder);
-    sm.phase = f.phase;
-    prev = sm.q;
-    prevRing = sm.ring;
-    res.samples.push_back(std::move(sm));
-  }
-  for (const Mark& m : track->marks) {
-    PlanEvent e;
-    e.t = res.samples[m.frame].t;
-    e.type = m.grasp ? "grasp" : "release";
-    e.arm = sideName(m.arm);
-    e.grasp = m.graspId;
-    res.events.push_back(e);
-  }
-  // A release event carries the id of the grasp it ends: the arm's last grasp before it.
-  for (size_t i = 0; i < res.events.size(); ++i)
-    if (res.events[i].type == "release")
-      for (size_t j = i; j-- > 0;)
-        if (res.events[j].type == "grasp" && res.events[j].arm == res.events[i].arm) {
-          res.events[i].grasp = res.events[j].grasp;
-          break;
-        }
-  for (auto& e : res.events) e.graspName = e.grasp >= 0 ? w.grasps()[e.grasp].name : "";
-  std::stable_sort(res.events.begin(), res.events.end(), [](const PlanEvent& a, const PlanEvent& b) { return a.t < b.t; });
+  toResult(*track, w, res, nullptr);
+  res.graspSwitches = track->switches;
+  res.success = true;
+  res.tTotal = since(t0);
+  return res;
+}
+
+SolveResult solveFromState(const Scenario& s, const ResumeState& st, const SolveOptions& o) {
+  const auto t0 = Clock::now();
+  SolveResult res;
+  const double limit = o.timeLimit > 0 ? o.timeLimit : s.timeLimit;
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
+  ob::PlannerTerminationCondition ptc([deadline] { return Clock::now() >= deadline; });
+  auto fail = [&](std::string why, std::string phase) {
+    res.failure = std::move(why);
+    res.failedPhase = std::move(phase);
+    res.tTotal = since(t0);
+    return res;
+  };
+  const auto tw = Clock::now();
+  ManipWorld w(s, o.savedSceneXml);
+  res.tSetup += since(tw);
+  if (st.qpos.size() != static_cast<size_t>(w.model()->nq))
+    return fail("the state has " + std::to_string(st.qpos.size()) + " qpos values, the scene " +
+                    std::to_string(w.model()->nq),
+                "input");
+  const sim::Pose ringNow = w.puzzle().ringPose(st.qpos);
+
+  // Level 1, in the card frame of the (current) card.
+  auto ringWorld = makeRingWorld(s);
+  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
+  RingPlannerParams params;
+  params.resolution = s.resolution;
+  RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
+  res.tSetup = since(t0);
+  const RingQueryResult ring = ringPlanner.query(w.cardPose().inverse() * ringNow, s.ringGoal, ptc);
+  res.tRing = ring.seconds;
+  if (!ring.solved) return fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
+
+  // Level 2 from the state.
+  std::vector<sim::Pose> path;
+  for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
+  res.startRing = path.front();
+  res.goalRing = path.back();
+  res.joints = w.robot().planJointNames();
+  Search search(w, path, o, ptc, res);
+  std::string why, phase;
+  const auto track = search.resume(st, why, phase);
+  if (!track) return fail(why, phase);
+  toResult(*track, w, res, st.grasp);
   res.graspSwitches = track->switches;
   res.success = true;
   res.tTotal = since(t0);
