@@ -63,7 +63,85 @@ std::string geomLabel(const mjModel* m, int g) {
   return s + ")";
 }
 
+// Weld `eq` set to hold body1 at p1 and body2 at p2 (world poses; the layout of
+// weldAtCurrentPose), and activated.
+void weldAt(mjModel* m, int eq, const Pose& p1, const Pose& p2) {
+  const int b2 = m->eq_obj2id[eq];
+  const Pose anchor = b2 == 0 ? p1 : p2;
+  const Eigen::Vector3d in2 = p2.inverse() * anchor.p, in1 = p1.inverse() * anchor.p;
+  const Eigen::Quaterniond rel = (p1.q.conjugate() * p2.q).normalized();
+  mjtNum* data = m->eq_data + mjNEQDATA * eq;
+  for (int i = 0; i < 3; ++i) data[i] = in2[i];
+  for (int i = 0; i < 3; ++i) data[3 + i] = in1[i];
+  data[6] = rel.w();
+  data[7] = rel.x();
+  data[8] = rel.y();
+  data[9] = rel.z();
+  m->eq_active[eq] = 1;
+}
+
+Pose bodyPose(const mjData* d, int b) { return Pose::fromMujoco(d->xpos + 3 * b, d->xquat + 4 * b); }
+
+std::string describeSpec(const DisturbanceSpec& s, double t) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "t=%.3f %s dx=%.4f dy=%.4f dz=%.4f", t,
+                s.target == DisturbanceSpec::Target::Ring ? "ring" : "card", s.offset.x(), s.offset.y(), s.offset.z());
+  return buf;
+}
+
 }  // namespace
+
+DisturbanceSpec parseDisturbance(const std::string& text) {
+  const std::string where = "--disturb";
+  DisturbanceSpec d;
+  bool haveTime = false, haveTarget = false;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (item.empty()) {
+      if (comma >= text.size()) break;
+      throw InputError(where, text, "empty item");
+    }
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) throw InputError(where, item, "expected key=value");
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    if (key == "target") {
+      if (value == "ring") d.target = DisturbanceSpec::Target::Ring;
+      else if (value == "card") d.target = DisturbanceSpec::Target::Card;
+      else throw InputError(where, "target", "must be ring or card, not '" + value + "'");
+      haveTarget = true;
+      continue;
+    }
+    double v = 0;
+    try {
+      size_t used = 0;
+      v = std::stod(value, &used);
+      if (used != value.size() || !std::isfinite(v)) throw std::invalid_argument(value);
+    } catch (const std::exception&) {
+      throw InputError(where, key, "'" + value + "' is not a number");
+    }
+    if (key == "t") {
+      if (v < 0) throw InputError(where, "t", "must be >= 0");
+      d.t = v;
+      haveTime = true;
+    } else if (key == "frac") {
+      if (v < 0 || v > 1) throw InputError(where, "frac", "must be in [0, 1]");
+      d.fraction = v;
+      d.t = -1;
+      haveTime = true;
+    } else if (key == "dx" || key == "dy" || key == "dz") {
+      if (std::abs(v) > 0.1) throw InputError(where, key, "must be at most 0.1 m");
+      d.offset[key[1] - 'x'] = v;
+    } else {
+      throw InputError(where, key, "unknown key (t, frac, target, dx, dy, dz)");
+    }
+  }
+  if (!haveTime) throw InputError(where, text, "needs t=SECONDS or frac=FRACTION");
+  if (!haveTarget) throw InputError(where, text, "needs target=ring|card");
+  return d;
+}
 
 void weldAtCurrentPose(mjModel* m, const mjData* d, int eq) {
   const int b1 = m->eq_obj1id[eq], b2 = m->eq_obj2id[eq];
@@ -132,6 +210,12 @@ nlohmann::json ExecutionResult::toJson() const {
   j["sim_time_s"] = simTime;
   j["wall_time_s"] = wallTime;
   j["realtime_factor"] = wallTime > 0 ? simTime / wallTime : 0.0;
+  json rp = json::array();
+  for (const ReplanRecord& x : replans)
+    rp.push_back({{"t", x.t}, {"reason", x.reason}, {"seconds", x.seconds}, {"success", x.success}, {"failure", x.failure}});
+  j["replans"] = rp;
+  j["replan_count"] = replans.size();
+  j["disturbances"] = disturbancesApplied;
   j["options"] = {{"gravity_compensation", options.gravityCompensation},
                   {"velocity_feedforward", options.velocityFeedforward},
                   {"settle_time_s", options.settleTime},
@@ -139,9 +223,10 @@ nlohmann::json ExecutionResult::toJson() const {
   return j;
 }
 
-ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const ExecOptions& o, FrameSink* sink) {
-  const std::string planWhere = plan.path.empty() ? std::string("plan") : plan.path;
-  validatePlan(plan, planWhere, PlanCheckOptions{.checkSteps = false});
+ExecutionResult execute(const Plan& original, const std::string& sceneXml, const ExecOptions& o, FrameSink* sink) {
+  const std::string planWhere = original.path.empty() ? std::string("plan") : original.path;
+  validatePlan(original, planWhere, PlanCheckOptions{.checkSteps = false});
+  Plan plan = original;  // replanning splices new plans into this copy
   if (!(o.frameRate > 0) || !std::isfinite(o.frameRate))
     throw InputError("execute", "frame rate", "must be a positive number");
   if (!(o.settleTime >= 0) || !std::isfinite(o.settleTime))
@@ -225,15 +310,32 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
   r.problem = plan.problem;
   r.options = o;
   r.options.disturbance = nullptr;
+  r.options.replanner = nullptr;
   r.samples = static_cast<int>(plan.samples.size());
   r.events = static_cast<int>(plan.events.size());
-  r.goalRing = plan.goalRing;
   r.timestep = m->opt.timestep;
 
   const double dt = m->opt.timestep;
-  const double tEnd = plan.duration() + o.settleTime;
-  const long nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
-  const int frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
+  double tEnd = plan.duration() + o.settleTime;
+  long nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
+  int frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
+
+  // Disturbances (in time order) and replanning state.
+  struct Pending {
+    DisturbanceSpec spec;
+    double t;
+  };
+  std::vector<Pending> pushes;
+  for (const DisturbanceSpec& ds : o.disturbances)
+    pushes.push_back({ds, ds.t >= 0 ? ds.t : ds.fraction * original.duration()});
+  std::stable_sort(pushes.begin(), pushes.end(), [](const Pending& a, const Pending& b) { return a.t < b.t; });
+  size_t nextPush = 0;
+  int graspId[2] = {-1, -1};
+  Arm lastGrasper = Arm::Right;
+  bool replanPending = false;
+  double replanAt = 0;
+  std::string replanReason;
+  const bool canReplan = static_cast<bool>(o.replanner);
 
   std::vector<double> jointMax(servos.size(), 0.0), jointMaxTime(servos.size(), 0.0);
   double groupSq[4] = {0, 0, 0, 0};
@@ -258,11 +360,14 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
         const int a = e.arm == Arm::Right ? 0 : 1;
         if (e.type == EventType::Grasp) {
           weldAtCurrentPose(m, d, eqGrasp[a]);
+          graspId[a] = e.grasp;
+          lastGrasper = e.arm;
           m->eq_active[eqFixture] = 0;
           holder = holder == Holder::None ? (a == 0 ? Holder::Right : Holder::Left) : Holder::Both;
           ++r.grasps;
         } else {
           m->eq_active[eqGrasp[a]] = 0;
+          graspId[a] = -1;
           holder = holder == Holder::Both ? (a == 0 ? Holder::Left : Holder::Right) : Holder::None;
           ++r.releases;
           if (holder == Holder::None && nextEvent == plan.events.size() &&
@@ -270,6 +375,111 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
             weldAtCurrentPose(m, d, eqFixture);
         }
       }
+    }
+
+    // Disturbances due now (a ring push waits while both grippers hold).
+    while (nextPush < pushes.size() && pushes[nextPush].t <= t + 1e-9 &&
+           !(pushes[nextPush].spec.target == DisturbanceSpec::Target::Ring && holder == Holder::Both)) {
+      const DisturbanceSpec& ds = pushes[nextPush++].spec;
+      mj_kinematics(m, d);
+      r.disturbancesApplied.push_back(describeSpec(ds, t));
+      if (ds.target == DisturbanceSpec::Target::Ring) {
+        Pose moved = bodyPose(d, puzzle.ringBody);
+        moved.p += ds.offset;
+        if (holder == Holder::None) {
+          weldAt(m, eqFixture, moved, Pose{});
+        } else {
+          const int a = holder == Holder::Right ? 0 : 1;
+          weldAt(m, eqGrasp[a], bodyPose(d, palm[a]), moved);
+        }
+        continue;  // noticed by the ring deviation check at the next samples
+      }
+      // The card (static, the stand is its child) moves in the model; the goal moves with it.
+      const Pose cardBefore = puzzle.cardPose(m);
+      for (int i = 0; i < 3; ++i) m->body_pos[3 * puzzle.cardBody + i] += ds.offset[i];
+      mj_kinematics(m, d);
+      const Pose cardNow = puzzle.cardPose(m);
+      plan.goalRing = cardNow * cardBefore.inverse() * plan.goalRing;
+      // Are the plan's upcoming states still valid against the moved card?
+      std::string why = "card moved " + fmt("%.1f", ds.offset.norm() * 1e3) + " mm";
+      CollisionChecker checker(m);
+      // Only contacts with the card (and its stand) count: the rest was checked by the planner.
+      ContactAllowance notCard(m);
+      std::vector<int> others;
+      for (int b = 0; b < m->nbody; ++b)
+        if (category[static_cast<size_t>(b)] != kCard) others.push_back(b);
+      notCard.allow(others, others);
+      std::vector<double> q(d->qpos, d->qpos + m->nq);
+      bool collides = false;
+      for (size_t j = nextSample; j < plan.samples.size() && !collides; ++j) {
+        const PlanSample& ps = plan.samples[j];
+        for (const Servo& sv : servos) q[static_cast<size_t>(sv.qposAdr)] = ps.q[static_cast<size_t>(sv.planIndex)];
+        ps.ring.toMujoco(q.data() + puzzle.ringQposAdr, q.data() + puzzle.ringQposAdr + 3);
+        const CheckResult c = checker.check(q, &notCard);
+        if (!c.valid) {
+          collides = true;
+          why += ": the plan's sample " + std::to_string(j) + " (t = " + fmt("%.2f", ps.t) + " s) collides: " +
+                 checker.describe(c);
+        }
+      }
+      if (!collides) why += ": the plan stays collision-free but the goal moved with the card";
+      if (canReplan && !replanPending && static_cast<int>(r.replans.size()) < o.maxReplans) {
+        replanPending = true;
+        replanAt = t + o.replanSettle;
+        replanReason = why;
+      }
+    }
+
+    // Replanning: the state now, a new plan from it, spliced in at t.
+    if (replanPending && t >= replanAt - 1e-9) {
+      replanPending = false;
+      mj_kinematics(m, d);
+      ExecState es;
+      es.t = t;
+      es.reason = replanReason;
+      es.qpos.assign(d->qpos, d->qpos + m->nq);
+      es.holder = holder;
+      es.primary = lastGrasper;
+      es.grasp[0] = graspId[0];
+      es.grasp[1] = graspId[1];
+      es.ring = bodyPose(d, puzzle.ringBody);
+      es.card = puzzle.cardPose(m);
+      es.goalRing = plan.goalRing;
+      ReplanRecord rec;
+      rec.t = t;
+      rec.reason = replanReason;
+      const auto w0 = std::chrono::steady_clock::now();
+      std::optional<Plan> fresh;
+      try {
+        fresh = o.replanner(es, rec.failure);
+      } catch (const std::exception& ex) {
+        rec.failure = std::string("the replanner threw: ") + ex.what();
+      }
+      rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      rec.success = fresh.has_value() && !fresh->samples.empty();
+      if (rec.success) {
+        // Splice: keep what was played (samples up to seg, events before nextEvent), then the
+        // new plan shifted to start now.
+        plan.samples.resize(seg + 1);
+        plan.events.resize(nextEvent);
+        for (PlanSample ps : fresh->samples) {
+          ps.t += t;
+          plan.samples.push_back(std::move(ps));
+        }
+        for (PlanEvent pe : fresh->events) {
+          pe.t += t;
+          plan.events.push_back(pe);
+        }
+        plan.goalRing = fresh->goalRing;
+        plan.goalSupport = fresh->goalSupport;
+        plan.graspSwitches += fresh->graspSwitches;
+        tEnd = plan.duration() + o.settleTime;
+        nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
+        frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
+      } else if (rec.failure.empty()) {
+        rec.failure = "the replanner returned no plan";
+      }
+      r.replans.push_back(rec);
     }
 
     // Reference at t: linear between samples, held before the first and after the last.
@@ -331,6 +541,19 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
       const Pose ring = Pose::fromMujoco(d->xpos + 3 * puzzle.ringBody, d->xquat + 4 * puzzle.ringBody);
       const PlanSample& ps = plan.samples[nextSample];
       const double dp = (ring.p - ps.ring.p).norm(), da = angleBetween(ring.q, ps.ring.q);
+      // Off the plan (a disturbance): replan from here once the ring has settled. What the
+      // disturbance did until then is not held against the tracking.
+      if (canReplan && !replanPending && static_cast<int>(r.replans.size()) < o.maxReplans &&
+          (dp > o.replanPosition || da > o.replanAngle)) {
+        replanPending = true;
+        replanAt = t + o.replanSettle;
+        replanReason = "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) + " rad off the plan at sample " +
+                       std::to_string(nextSample);
+      }
+      if (replanPending) {
+        ++nextSample;
+        continue;
+      }
       if (dp > r.ringDeviation) {
         r.ringDeviation = dp;
         r.ringDeviationSample = static_cast<int>(nextSample);
@@ -365,6 +588,9 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
     ++r.steps;
   }
   if (sink) sink->finish();
+  r.samples = static_cast<int>(plan.samples.size());
+  r.events = static_cast<int>(plan.events.size());
+  r.goalRing = plan.goalRing;
   r.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.simTime = static_cast<double>(r.steps) * dt;
   r.frames = nextFrame;
@@ -421,6 +647,7 @@ ExecutionResult execute(const Plan& plan, const std::string& sceneXml, const Exe
       break;
     }
   r.passed = r.reasons.empty();
+  r.executed = std::move(plan);
   return r;
 }
 

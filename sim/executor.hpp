@@ -22,7 +22,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Core>
+
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +62,45 @@ class FrameSink {
 // never clears it), xfrc_applied likewise.
 using Disturbance = std::function<void(const mjModel* m, mjData* d, double t)>;
 
+// A push applied once at time t (tangle solve --disturb "t=T,target=ring|card,dx=..,dy=..,dz=..").
+//  - ring: the ring moves by `offset` (world, m). Held by one gripper: that gripper's weld is
+//    re-anchored with the ring offset in the hand (a slip). On its fixture (nobody holds it):
+//    the fixture weld is re-anchored at the offset pose. During a hand-off (both hold) the push
+//    waits until one gripper holds.
+//  - card: the card body (static; the stand is its child) is moved by `offset` in the model
+//    (m->body_pos): the world changed, and so did the goal, which is fixed to the card.
+struct DisturbanceSpec {
+  enum class Target { Ring, Card };
+  double t = 0;              // s of plan time; < 0: use `fraction` of the plan's duration
+  double fraction = -1;
+  Target target = Target::Ring;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+};
+// "t=4.5,target=ring,dx=0.01" or "frac=0.4,target=card,dy=-0.01"; throws InputError.
+DisturbanceSpec parseDisturbance(const std::string& text);
+
+// What a replanner gets when the executor abandons the plan.
+struct ExecState {
+  double t = 0;                    // plan time (s)
+  std::string reason;
+  std::vector<double> qpos;        // full qpos (m->nq)
+  Holder holder = Holder::None;
+  Arm primary = Arm::Right;        // the arm that grasped last (the keeper during a hand-off)
+  int grasp[2] = {-1, -1};         // grasp id held by the right / left gripper
+  Pose ring, card;                 // world, now
+  Pose goalRing;                   // the plan's goal, moved with the card
+};
+// Returns a plan that starts at the state (its samples from t = 0), or nullopt with `failure` set.
+using Replanner = std::function<std::optional<Plan>(const ExecState& state, std::string& failure)>;
+
+struct ReplanRecord {
+  double t = 0;            // plan time of the replan
+  std::string reason;
+  double seconds = 0;      // wall time of the replanner
+  bool success = false;
+  std::string failure;
+};
+
 struct ExecOptions {
   double frameRate = 30;          // frames per simulated second for the FrameSink
   double settleTime = 0.5;        // physics seconds after the last sample before measuring
@@ -71,6 +113,16 @@ struct ExecOptions {
   double maxRingDeviation = 0.01;         // m, ring vs the plan's ring at every sample time
   double maxRingDeviationAngle = 0.1;     // rad
   Disturbance disturbance;
+  // Disturbances and replanning. Without a replanner a disturbance is applied and the plan
+  // followed on (the verdict shows what it did).
+  std::vector<DisturbanceSpec> disturbances;
+  Replanner replanner;
+  // m: the ring this far from the plan's ring at a sample -> replan (undisturbed runs stay
+  // within ~2.9 mm: servo tracking and the soft grasp welds)
+  double replanPosition = 0.004;
+  double replanAngle = 0.05;       // rad
+  double replanSettle = 0.05;      // s of physics between noticing and replanning (the ring settles)
+  int maxReplans = 3;
 };
 
 struct GroupTracking {
@@ -104,6 +156,9 @@ struct ExecutionResult {
   long steps = 0;
   double timestep = 0, simTime = 0, wallTime = 0;
   ExecOptions options;
+  std::vector<ReplanRecord> replans;
+  std::vector<std::string> disturbancesApplied;  // "t=4.50 ring dx=0.0100 dy=0 dz=0"
+  Plan executed;                                 // the plan as played (spliced after replans)
 
   nlohmann::json toJson() const;
 };

@@ -123,6 +123,12 @@ class Search {
       phase = "resume";
       return std::nullopt;
     }
+    // Holding fingers as the plan commands them (physics stops them on the tube, a bit wider).
+    for (Side sd : {Side::Right, Side::Left}) {
+      const int g = st.grasp[static_cast<int>(sd)];
+      if ((both || sd == arm) && g >= 0 && g < static_cast<int>(w_.grasps().size()))
+        w_.robot().setFingers(state, sd, w_.grasps()[static_cast<size_t>(g)].closedFinger);
+    }
     Track t;
     t.frames.push_back({state, both ? kBoth : holderOf(arm), both ? "handoff" : "ring"});
     if (both) {  // the other arm lets go and retreats, as at the end of a hand-off
