@@ -13,7 +13,8 @@ add_library(tangle_planner
   grasp/follower.cpp
   arm/arm_planner.cpp
   manipulation/manip_world.cpp
-  manipulation/two_level.cpp)
+  manipulation/two_level.cpp
+  manipulation/replan.cpp)
 tangle_target_defaults(tangle_planner)
 # Only OMPL's own dir: its config also lists /usr/include, which breaks -isystem include_next.
 target_include_directories(tangle_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})
