@@ -16,6 +16,9 @@ using tangle::sim::CollisionChecker;
 // Ring poses scattered around the card: about half collide, so both code paths are timed.
 std::vector<std::vector<double>> ringStates(const mjModel* m, int count) {
   tangle::sim::DataPtr d = tangle::sim::makeData(m);
+  // The robot scene's qpos0 has the arms straight through the card: start from its home pose.
+  const int home = mj_name2id(m, mjOBJ_KEY, "home");
+  if (home >= 0) mj_resetDataKeyframe(m, d.get(), home);
   mj_forward(m, d.get());
   const int card = mj_name2id(m, mjOBJ_BODY, "card");
   const int ringJoint = mj_name2id(m, mjOBJ_JOINT, "ring_free");
@@ -51,8 +54,9 @@ void runChecks(benchmark::State& state, const Fixture& f) {
   for (auto _ : state) valid += f.checker.isValid(f.states[i++ & 1023]);
   state.counters["checks_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["valid_fraction"] =
-      static_cast<double>(valid) / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["valid_fraction"] = benchmark::Counter(
+      static_cast<double>(valid) / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations())),
+      benchmark::Counter::kAvgThreads);
 }
 
 void BM_ObjectOnly(benchmark::State& s) {
