@@ -1,3 +1,16 @@
 add_executable(bench_collision bench_collision.cpp)
 tangle_target_defaults(bench_collision)
 target_link_libraries(bench_collision PRIVATE tangle_sim benchmark::benchmark)
+
+add_executable(bench_ring bench_ring.cpp)
+tangle_target_defaults(bench_ring)
+target_link_libraries(bench_ring PRIVATE tangle_planner CLI11::CLI11)
+
+# tangle-bench: Table I, one `tangle solve` child process per run (needs tangle and bench_ring
+# next to it in build/bin; bench/plot_times.py draws the box plots).
+add_executable(tangle_bench tangle_bench.cpp)
+set_target_properties(tangle_bench PROPERTIES OUTPUT_NAME tangle-bench)
+tangle_target_defaults(tangle_bench)
+target_include_directories(tangle_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(tangle_bench PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(tangle_bench tangle bench_ring)

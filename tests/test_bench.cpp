@@ -1,0 +1,177 @@
+// tangle-bench end to end (ctest -L bench): two problems x 2 seeds with 2 jobs, then the same with
+// 1 job. Checks results.json / results.csv carry every run and field, the OMPL benchmark logs
+// convert with ompl_benchmark_statistics into an SQLite database that holds the runs, the box
+// plots exist and are real, and that --jobs changes no plan.json by a single byte.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kBench = std::string(TANGLE_BUILD_DIR) + "/bin/tangle-bench";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Debian's interpreter: ompl-demos and python3-matplotlib are installed for it.
+std::string python() { return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3"; }
+
+std::string statisticsScript() {
+  for (const char* p : {"/usr/share/ompl/demos/ompl_benchmark_statistics.py", "/usr/share/ompl/ompl_benchmark_statistics.py",
+                        "/usr/bin/ompl_benchmark_statistics"})
+    if (fs::exists(p)) return p;
+  return "";
+}
+
+fs::path tmpRoot() {
+  const fs::path d = fs::temp_directory_path() / ("tangle_bench_test_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::vector<std::string> kProblems{"takeout", "changehole"};
+
+}  // namespace
+
+TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
+  const fs::path root = tmpRoot(), a = root / "j2", b = root / "j1";
+  const std::string args = " --problems takeout,changehole --runs 2 --seed 3 ";
+  ASSERT_EQ(sh(kBench + args + "--jobs 2 --out " + a.string() + " > " + root.string() + "/j2.out 2> " + root.string() + "/j2.err"), 0)
+      << slurp(root / "j2.err");
+  ASSERT_EQ(sh(kBench + args + "--jobs 1 --out " + b.string() + " > " + root.string() + "/j1.out 2> " + root.string() + "/j1.err"), 0)
+      << slurp(root / "j1.err");
+
+  // The printed table: Table I layout with the paper's columns and the machine line.
+  const std::string table = slurp(root / "j2.out");
+  EXPECT_NE(table.find("paper (their hardware, MoveIt!)"), std::string::npos) << table;
+  EXPECT_NE(table.find("| TakeOut | lazy | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| ChangeHole | lazy | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("Machine: "), std::string::npos) << table;
+  EXPECT_EQ(table, slurp(a / "table.md"));
+  // Not a terminal: one plain progress line per run.
+  EXPECT_TRUE(std::regex_search(slurp(root / "j2.err"), std::regex(R"(\[4/4\] \w+ lazy seed \d: ok [0-9.]+ s)")))
+      << slurp(root / "j2.err");
+
+  // results.json: machine, command line, 2 runs per problem with every field.
+  const json res = json::parse(slurp(a / "results.json"));
+  for (const char* k : {"cpu", "cores", "mujoco", "ompl", "git_commit", "date"}) EXPECT_TRUE(res["machine"].contains(k)) << k;
+  EXPECT_EQ(res["machine"]["mujoco"], "2.2.2");
+  EXPECT_EQ(res["machine"]["ompl"], "1.5.2");
+  EXPECT_NE(res["command_line"].get<std::string>().find("--jobs 2"), std::string::npos);
+  ASSERT_EQ(res["runs"].size(), 4u);
+  for (const auto& p : kProblems) {
+    int n = 0;
+    for (const auto& r : res["runs"]) n += r["problem"] == p;
+    EXPECT_EQ(n, 2) << p;
+  }
+  for (const auto& r : res["runs"]) {
+    for (const char* k : {"problem", "strategy", "seed", "success", "failure", "failed_phase", "time", "wall_time",
+                          "grasp_switches", "arm_planning_calls", "grasps_evaluated", "backtracks", "samples",
+                          "motion_seconds", "physics"})
+      EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
+    for (const char* k : {"total", "ring_planning", "grasp_search", "arm_planning", "simplification"})
+      EXPECT_TRUE(r["time"].contains(k)) << k;
+    EXPECT_TRUE(r["success"].get<bool>()) << r.dump();
+    EXPECT_GT(r["time"]["total"].get<double>(), 0);
+    EXPECT_GE(r["wall_time"].get<double>(), r["time"]["total"].get<double>());
+    EXPECT_GT(r["arm_planning_calls"].get<int>(), 0);
+  }
+
+  // results.csv: a header and one row per run.
+  {
+    std::istringstream csv(slurp(a / "results.csv"));
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_EQ(header.rfind("problem,strategy,seed,success,", 0), 0u) << header;
+    EXPECT_NE(header.find("time_total"), std::string::npos);
+    EXPECT_NE(header.find("arm_planning_calls"), std::string::npos);
+    int rows = 0;
+    while (std::getline(csv, line))
+      if (!line.empty()) {
+        ++rows;
+        EXPECT_TRUE(std::regex_search(line, std::regex("^(takeout|changehole),lazy,[34],1,"))) << line;
+      }
+    EXPECT_EQ(rows, 4);
+  }
+
+  // OMPL benchmark logs -> SQLite via ompl_benchmark_statistics.
+  const std::string script = statisticsScript();
+  if (script.empty()) {
+    std::printf("ompl_benchmark_statistics not installed (Debian: ompl-demos): OMPL-log check skipped\n");
+  } else {
+    const fs::path db = a / "x.db";
+    ASSERT_EQ(sh(python() + " " + script + " " + (a / "takeout.log").string() + " " + (a / "changehole.log").string() +
+                 " -d " + db.string() + " > " + root.string() + "/stats.log 2>&1"),
+              0)
+        << slurp(root / "stats.log");
+    const std::string q =
+        "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
+        "[print(*r) for r in c.execute('SELECT e.name, p.name, COUNT(*), SUM(r.solved), MIN(r.time) > 0, "
+        "SUM(r.arm_planning_calls) > 0 FROM runs r JOIN experiments e ON e.id = r.experimentid "
+        "JOIN plannerConfigs p ON p.id = r.plannerid GROUP BY e.name, p.name ORDER BY e.name')]";
+    ASSERT_EQ(sh(python() + " -c \"" + q + "\" " + db.string() + " > " + root.string() + "/db.txt 2>&1"), 0)
+        << slurp(root / "db.txt");
+    EXPECT_EQ(slurp(root / "db.txt"), "ChangeHole tangle-lazy 2 2 1 1\nTakeOut tangle-lazy 2 2 1 1\n");
+  }
+
+  // Box plots: a real PNG and an SVG with one box per problem.
+  if (!fs::exists(a / "times.png")) {
+    std::printf("no plots (matplotlib missing?): %s\n", slurp(a / "plot.log").c_str());
+  } else {
+    const std::string png = slurp(a / "times.png");
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_GT(png.size(), 5000u);
+    const std::string svg = slurp(a / "times.svg");
+    std::size_t boxes = 0;
+    for (std::size_t at = svg.find("id=\"box-"); at != std::string::npos; at = svg.find("id=\"box-", at + 1)) ++boxes;
+    EXPECT_GE(boxes, 2u);
+    EXPECT_NE(svg.find("id=\"box-takeout-lazy\""), std::string::npos);
+    EXPECT_NE(svg.find("<path"), std::string::npos);
+  }
+
+  // --jobs changes nothing but the timing: every plan.json byte-identical.
+  for (const auto& p : kProblems)
+    for (int seed : {3, 4}) {
+      const std::string run = "runs/" + p + "-lazy-" + std::to_string(seed) + "/plan.json";
+      const std::string pa = slurp(a / run), pb = slurp(b / run);
+      EXPECT_FALSE(pa.empty()) << run;
+      EXPECT_TRUE(pa == pb) << run << " differs between --jobs 2 and --jobs 1";
+    }
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+TEST(Bench, BadInputIsOneLineAndExit2) {
+  const fs::path root = tmpRoot();
+  for (const std::string bad : {"--problems takeout,nosuch", "--runs 0", "--time-limit -1", "--jobs 0", "--strategy fast"}) {
+    const fs::path err = root / "err.txt";
+    EXPECT_EQ(sh(kBench + " " + bad + " --out " + (root / "o").string() + " > /dev/null 2> " + err.string()), 2) << bad;
+    const std::string text = slurp(err);
+    EXPECT_EQ(text.rfind("tangle-bench: ", 0), 0u) << bad << ": " << text;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << bad << ": " << text;
+  }
+  EXPECT_FALSE(fs::exists(root / "o" / "results.json"));
+  fs::remove_all(root);
+}
