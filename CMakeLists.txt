@@ -16,6 +16,33 @@ if(TANGLE_WERROR)
   list(APPEND TANGLE_WARNINGS -Werror)
 endif()
 
+# Sanitizers for OUR targets only (docs/robustness.md, scripts/sanitize.sh): e.g.
+# -DTANGLE_SANITIZE=address,undefined. Use with RelWithDebInfo (-O2 -g) for readable reports.
+set(TANGLE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for our targets (empty: none)")
+# libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh). Our libraries then also get
+# -fsanitize=fuzzer-no-link so the fuzzer sees coverage inside the readers.
+option(TANGLE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+set(TANGLE_SANITIZE_FLAGS "")
+set(TANGLE_SANITIZE_WARNINGS "")
+if(TANGLE_SANITIZE)
+  set(TANGLE_SANITIZE_FLAGS -fsanitize=${TANGLE_SANITIZE} -fno-omit-frame-pointer
+                            -fno-sanitize-recover=undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's flow warnings misfire inside libstdc++ at -O2 with the sanitizers' instrumentation,
+    # not in our code: -Wrestrict when a short literal is assigned to a std::string (GCC PR
+    # 105329, char_traits.h) and -Wmaybe-uninitialized in std::function inside std::regex
+    # (std_function.h, from apps/cmd_render.cpp). The normal -O3 build keeps both.
+    set(TANGLE_SANITIZE_WARNINGS -Wno-restrict -Wno-maybe-uninitialized)
+  endif()
+endif()
+set(TANGLE_FUZZ_FLAGS "")
+if(TANGLE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TANGLE_FUZZ=ON needs clang (e.g. CXX=clang++-14); got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(TANGLE_FUZZ_FLAGS -fsanitize=fuzzer-no-link)
+endif()
+
 # Every dependency is a Debian 12 package (scripts/install-deps.sh).
 find_package(mujoco REQUIRED)
 find_package(ompl REQUIRED)
@@ -37,6 +64,12 @@ function(tangle_target_defaults target)
   target_compile_options(${target} PRIVATE ${TANGLE_WARNINGS})
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE TANGLE_SOURCE_DIR="${TANGLE_SOURCE_DIR}")
+  if(TANGLE_SANITIZE_FLAGS OR TANGLE_FUZZ_FLAGS)
+    target_compile_options(${target} PRIVATE ${TANGLE_SANITIZE_FLAGS} ${TANGLE_SANITIZE_WARNINGS}
+                                             ${TANGLE_FUZZ_FLAGS})
+    # Link options are used by executables (static libraries ignore them).
+    target_link_options(${target} PRIVATE ${TANGLE_SANITIZE_FLAGS})
+  endif()
 endfunction()
 
 add_subdirectory(sim)
@@ -49,4 +82,7 @@ add_subdirectory(bench)
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(TANGLE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -57,7 +57,7 @@ sim::Pose parsePoseSpec(const std::string& spec, const std::string& where, const
       const char* begin = rot.c_str() + i + 1;
       char* end = nullptr;
       const double deg = std::strtod(begin, &end);
-      if (end == begin || !std::isfinite(deg))
+      if (end == begin || !std::isfinite(deg * M_PI / 180.0))  // 1e308 degrees overflows to inf rad
         throw InputError(where, field, "rotation about " + std::string(1, axis) + " needs degrees in '" + spec + "'");
       const Eigen::Vector3d ax = axis == 'x' ? Eigen::Vector3d::UnitX() : axis == 'y' ? Eigen::Vector3d::UnitY()
                                                                                        : Eigen::Vector3d::UnitZ();
@@ -99,8 +99,12 @@ struct Reader {
   }
   std::string file(const YAML::Node& n, const std::string& field, bool mustExist = true) const {
     const fs::path p = fs::path(path).parent_path() / str(n, field);
-    if (mustExist && !fs::is_regular_file(p)) throw InputError(path, field, "file '" + p.string() + "' does not exist");
-    return fs::weakly_canonical(p).string();
+    // Non-throwing overloads: a name that is too long or loops is bad input, not filesystem_error.
+    std::error_code ec;
+    if (mustExist && !fs::is_regular_file(p, ec)) throw InputError(path, field, "file '" + p.string() + "' does not exist");
+    const fs::path canonical = fs::weakly_canonical(p, ec);
+    if (ec) throw InputError(path, field, "file '" + p.string() + "': " + ec.message());
+    return canonical.string();
   }
   Support support(const YAML::Node& n, const std::string& field) const {
     const std::string s = str(n, field);
@@ -194,7 +198,8 @@ Scenario readScenario(const std::string& path, const YAML::Node& root) {
 }  // namespace
 
 Scenario loadScenario(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw InputError(path, "", "no such file");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "no such file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -354,7 +354,7 @@ Plan readPlan(const std::string& path, const PlanCheckOptions& o) {
   json j;
   try {
     j = json::parse(f);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
   return parsePlan(j, path, o);

@@ -13,5 +13,12 @@ foreach(src ${TANGLE_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
     nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # ctest -L regression: the CI-sized gate; ctest -L bench: tangle-bench end to end.
+  set(label unit)
+  if(name STREQUAL "test_regression")
+    set(label regression)
+  elseif(name STREQUAL "test_bench")
+    set(label bench)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endforeach()

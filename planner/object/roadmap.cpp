@@ -126,7 +126,8 @@ void Roadmap::save(const std::string& path) const {
 }
 
 Roadmap Roadmap::load(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  std::error_code ec;  // a name too long to stat is bad input too, not filesystem_error
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "no such file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds tangle with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, -O2 -g; build dir
+# build-asan) and runs the unit tests under them. Any sanitizer report fails the run
+# (abort_on_error / halt_on_error). See docs/robustness.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${TANGLE_ASAN_BUILD:-build-asan}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTANGLE_WERROR=ON \
+  -DTANGLE_SANITIZE=address,undefined >/dev/null
+cmake --build "$build" -j"$(nproc)"
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
+
+# Excluded (each runs full solves for minutes under ASan; the solver itself is covered by the
+# shorter SolveValidator / Solve.ReportSaysWhichPhaseFailed cases and the unit suites;
+# they stay in scripts/test.sh):
+EXCLUDE='AllProblems/SolveProblem\.|RingSlip|CardShift|Solve\.SameSeed|test_regression|test_bench|Bench'
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 900 -L unit -E "$EXCLUDE"
