@@ -111,7 +111,7 @@ int runRoadmap(const RingArgs& a) {
   const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(limit));
   writeRingPath(a, s, *world, *roadmap, r, a.seed);
   if (!r.solved) {
-    std::fprintf(stderr, "tangle ring: %s: no ring path: %s (%.3f s)\n", a.scenario.c_str(), r.failure.c_str(), r.seconds);
+    std::fprintf(stderr, "tangle: %s: no ring path: %s (%.3f s)\n", a.scenario.c_str(), r.failure.c_str(), r.seconds);
     return 1;
   }
   std::printf("%s: ring path of %zu poses (%zu waypoints) in %.2f ms, %ld collision checks -> %s/ring_path.json\n",

@@ -72,7 +72,7 @@ int run(const SolveArgs& a) {
       {"samples", r.samples.size()}, {"motion_seconds", r.samples.empty() ? 0.0 : r.samples.back().t}};
   writeJson(a.out + "/report.json", report);
   if (!r.success) {
-    std::fprintf(stderr, "tangle solve: %s: no plan (%s): %s\n", a.scenario.c_str(), r.failedPhase.c_str(), r.failure.c_str());
+    std::fprintf(stderr, "tangle: %s: no plan (%s): %s\n", a.scenario.c_str(), r.failedPhase.c_str(), r.failure.c_str());
     return 1;
   }
   nlohmann::json plan = {{"format", "tangle-plan"}, {"version", 1}, {"model", "scene.xml"},
