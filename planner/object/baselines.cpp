@@ -6,6 +6,7 @@
 #include <ompl/base/samplers/BridgeTestValidStateSampler.h>
 #include <ompl/base/samplers/ObstacleBasedValidStateSampler.h>
 #include <ompl/base/samplers/UniformValidStateSampler.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SO3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -100,6 +101,22 @@ class DeadlineMotionValidator : public ob::MotionValidator {
   Clock::time_point deadline_;
 };
 
+// Path length, and any path satisfies it: the optimising planners stop at their first solution.
+// Informed sampling is rejection sampling from our seeded uniform sampler (with no solution yet
+// it accepts every sample). OMPL 1.5's direct informed sampler, BIT*'s default, never returned
+// on CenterHook (start and goal share their position: the prolate hyperspheroid's foci coincide)
+// and it samples in a loop that ignores the termination condition.
+class FirstSolutionObjective : public ob::PathLengthOptimizationObjective {
+ public:
+  explicit FirstSolutionObjective(const ob::SpaceInformationPtr& si) : ob::PathLengthOptimizationObjective(si) {
+    setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+  }
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int maxCalls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(pdef, maxCalls);
+  }
+};
+
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
   if (name == "PRM") return std::make_shared<og::PRM>(si);
@@ -168,10 +185,7 @@ BaselineRun runBaseline(std::shared_ptr<const RingWorld> world, const sim::Pose&
   poseToState(start, s.get());
   poseToState(goal, g.get());
   pdef->setStartAndGoalStates(s, g);
-  // Any path satisfies the objective: the optimising planners stop at their first solution.
-  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-  objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-  pdef->setOptimizationObjective(objective);
+  pdef->setOptimizationObjective(std::make_shared<FirstSolutionObjective>(si));
 
   const ob::PlannerPtr planner = makePlanner(o.planner, si);
   planner->setProblemDefinition(pdef);
