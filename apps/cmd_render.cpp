@@ -137,6 +137,15 @@ int runRender(const RenderArgs& a) {
 
 }  // namespace
 
+int renderRunDir(const std::string& dir, const std::string& size, double fps, const std::string& camera) {
+  RenderArgs a;
+  a.dir = dir;
+  a.size = size;
+  a.fps = fps;
+  a.camera = camera;
+  return runRender(a);
+}
+
 void addRenderCommands(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
   auto* render = app.add_subcommand("render", "execute a solved plan in physics and film it (frames, video.mp4)");

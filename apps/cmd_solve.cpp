@@ -28,7 +28,8 @@ struct SolveArgs {
   std::string scenario, out, strategy = "lazy";
   std::uint64_t seed = 1;
   double timeLimit = -1;
-  bool execute = false, noReplan = false;
+  bool execute = false, noReplan = false, render = false;
+  std::string size = "640x480";
   std::vector<std::string> disturb;
   double replanTimeLimit = 15;
 };
@@ -51,6 +52,9 @@ int run(const SolveArgs& a) {
   std::vector<sim::DisturbanceSpec> disturbances;
   for (const std::string& d : a.disturb) disturbances.push_back(sim::parseDisturbance(d));
   if (!disturbances.empty() && !a.execute) throw InputError("command line", "--disturb", "needs --execute");
+  if (a.render && !a.execute) throw InputError("command line", "--render", "needs --execute");
+  if (a.render && !disturbances.empty())
+    throw InputError("command line", "--render", "filming a disturbed run is not supported yet (drop --disturb)");
   const planner::Scenario s = planner::loadScenario(a.scenario);
   std::filesystem::create_directories(a.out);
   o.seed = a.seed;
@@ -122,6 +126,7 @@ int run(const SolveArgs& a) {
     std::printf("  replan at t = %.2f s (%s): %s in %.2f s%s%s\n", rp.t, rp.reason.c_str(), rp.success ? "ok" : "FAILED",
                 rp.seconds, rp.success ? "" : ": ", rp.failure.c_str());
   for (const std::string& why : ex.reasons) std::printf("  - %s\n", why.c_str());
+  if (a.render) renderRunDir(a.out, a.size, 30, "");  // plays plan.json again, filming it
   return ex.passed ? 0 : 1;
 }
 
@@ -141,6 +146,8 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--disturb", a->disturb,
                   "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m); repeatable");
   cmd->add_flag("--no-replan", a->noReplan, "with --execute: apply disturbances but do not replan");
+  cmd->add_flag("--render", a->render, "with --execute: film the plan in physics (DIR/frames, DIR/video.mp4)");
+  cmd->add_option("--size", a->size, "with --render: frame size WxH (default 640x480)");
   cmd->add_option("--replan-time-limit", a->replanTimeLimit, "seconds per replan (default 15)")
       ->check(CLI::PositiveNumber);
   cmd->callback([a] {
