@@ -63,13 +63,15 @@ std::string geomLabel(const mjModel* m, int g) {
   return s + ")";
 }
 
-// Weld `eq` set to hold body1 at p1 and body2 at p2 (world poses; the layout of
-// weldAtCurrentPose), and activated.
+// Weld `eq` set to hold body1 at p1 and body2 at p2 (world poses), and activated.
 void weldAt(mjModel* m, int eq, const Pose& p1, const Pose& p2) {
   const int b2 = m->eq_obj2id[eq];
+  // The anchor (where the position part acts) is the origin of the moving body: body2, unless
+  // body2 is the world. For a soft weld this matters: an anchor at the world origin, 1 m away,
+  // turns the weld's small angular compliance into millimetres of ring sag.
   const Pose anchor = b2 == 0 ? p1 : p2;
   const Eigen::Vector3d in2 = p2.inverse() * anchor.p, in1 = p1.inverse() * anchor.p;
-  const Eigen::Quaterniond rel = (p1.q.conjugate() * p2.q).normalized();
+  const Eigen::Quaterniond rel = (p1.q.conjugate() * p2.q).normalized();  // body2 in body1's frame
   mjtNum* data = m->eq_data + mjNEQDATA * eq;
   for (int i = 0; i < 3; ++i) data[i] = in2[i];
   for (int i = 0; i < 3; ++i) data[3 + i] = in1[i];
@@ -144,23 +146,7 @@ DisturbanceSpec parseDisturbance(const std::string& text) {
 }
 
 void weldAtCurrentPose(mjModel* m, const mjData* d, int eq) {
-  const int b1 = m->eq_obj1id[eq], b2 = m->eq_obj2id[eq];
-  const Pose p1 = Pose::fromMujoco(d->xpos + 3 * b1, d->xquat + 4 * b1);
-  const Pose p2 = Pose::fromMujoco(d->xpos + 3 * b2, d->xquat + 4 * b2);
-  // The anchor (where the position part acts) is the origin of the moving body: body2, unless
-  // body2 is the world. For a soft weld this matters: an anchor at the world origin, 1 m away,
-  // turns the weld's small angular compliance into millimetres of ring sag.
-  const Pose anchor = b2 == 0 ? p1 : p2;
-  const Eigen::Vector3d in2 = p2.inverse() * anchor.p, in1 = p1.inverse() * anchor.p;
-  const Eigen::Quaterniond rel = (p1.q.conjugate() * p2.q).normalized();  // body2 in body1's frame
-  mjtNum* data = m->eq_data + mjNEQDATA * eq;
-  for (int i = 0; i < 3; ++i) data[i] = in2[i];
-  for (int i = 0; i < 3; ++i) data[3 + i] = in1[i];
-  data[6] = rel.w();
-  data[7] = rel.x();
-  data[8] = rel.y();
-  data[9] = rel.z();
-  m->eq_active[eq] = 1;
+  weldAt(m, eq, bodyPose(d, m->eq_obj1id[eq]), bodyPose(d, m->eq_obj2id[eq]));
 }
 
 nlohmann::json ExecutionResult::toJson() const {

@@ -19,25 +19,17 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/test_util.hpp"
 
 namespace {
+
+using testutil::slurp;
+using testutil::writeFile;
 
 namespace fs = std::filesystem;
 
 const fs::path kSource = TANGLE_SOURCE_DIR;
 const fs::path kFixtures = kSource / "tests" / "fixtures" / "bad_input";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 struct Outcome {
   bool timedOut = false;
@@ -133,7 +125,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
     fs::copy_file(kSource / "scenarios/roadmaps/ring_card.yaml", tmp_ / "roadmap.yaml");
     for (const auto& e : fs::directory_iterator(kFixtures)) {
       const std::string n = e.path().filename().string();
-      if (n.rfind("roadmap_", 0) == 0) write(tmp_ / ("scen_with_" + n), scenarioWithRoadmap(e.path()));
+      if (n.rfind("roadmap_", 0) == 0) writeFile(tmp_ / ("scen_with_" + n), scenarioWithRoadmap(e.path()));
     }
   }
   void TearDown() override {
@@ -330,7 +322,7 @@ TEST(BadInputFixtures, ReferencesAreAccepted) {
   const fs::path tmp = tmpl;
   const Outcome info = runTangle({"roadmap", "info", (kFixtures / "roadmap_ok_reference.yaml").string()}, tmp, 15);
   EXPECT_EQ(info.exitCode, 0) << info.err;
-  write(tmp / "scen.yaml", scenarioWithRoadmap(kFixtures / "roadmap_ok_reference.yaml"));
+  writeFile(tmp / "scen.yaml", scenarioWithRoadmap(kFixtures / "roadmap_ok_reference.yaml"));
   // A 3-vertex roadmap far from the card cannot solve TakeOut, but the scenario must load and
   // pass every check: exit 0 or 1, never 2.
   const Outcome ring = runTangle({"ring", (tmp / "scen.yaml").string(), "--out", (tmp / "out").string(),

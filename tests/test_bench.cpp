@@ -15,20 +15,16 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-const std::string kBench = std::string(TANGLE_BUILD_DIR) + "/bin/tangle-bench";
+using testutil::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+const std::string kBench = std::string(TANGLE_BUILD_DIR) + "/bin/tangle-bench";
 
 int sh(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());

@@ -12,8 +12,11 @@
 #include <vector>
 
 #include "fuzz/readers.hpp"
+#include "tests/test_util.hpp"
 
 namespace {
+
+using testutil::slurp;
 
 namespace fs = std::filesystem;
 
@@ -26,11 +29,6 @@ std::vector<fs::path> filesIn(const fs::path& dir) {
     if (e.is_regular_file() && e.path().filename().string()[0] != '.') out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // Runs every file under root/<target>/; returns how many were accepted.

@@ -14,27 +14,16 @@
 #include <string>
 
 #include "tests/plan_validator.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using testutil::slurp;
+using testutil::topologyOf;
+
 constexpr int kSeeds = 5;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  return std::string((std::istreambuf_iterator<char>(f)), {});
-}
-
-// Start and goal linking numbers (ring with hole_a, hole_b) that each problem asks for.
-bool topologyOf(const std::string& p, int a0, int b0, int a1, int b1) {
-  const bool oneHole = std::abs(a0) + std::abs(b0) == 1;
-  if (p == "takeout") return oneHole && a1 == 0 && b1 == 0;
-  if (p == "flipreinsert") return oneHole && a1 == -a0 && b1 == -b0;
-  if (p == "changehole") return oneHole && std::abs(a1) + std::abs(b1) == 1 && (a0 != 0) != (a1 != 0);
-  if (p == "centerhook") return std::abs(a0) == 1 && b0 == -a0 && a1 == -a0 && b1 == -b0;
-  return false;
-}
 
 class Regression : public ::testing::TestWithParam<std::string> {};
 

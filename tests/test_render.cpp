@@ -17,6 +17,7 @@
 #include "render/renderer.hpp"
 #include "sim/error.hpp"
 #include "sim/world.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using tangle::InputError;
@@ -25,6 +26,8 @@ using tangle::render::Image;
 using tangle::render::OffscreenRenderer;
 
 namespace {
+
+using testutil::slurp;
 
 const std::string kFixture = std::string(TANGLE_SOURCE_DIR) + "/tests/fixtures/render_colors.xml";
 
@@ -83,11 +86,6 @@ struct RunResult {
   int exitCode;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
 
 RunResult runTangle(const std::string& args) {
   const fs::path dir = tempDir();

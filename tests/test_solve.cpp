@@ -8,10 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/plan_validator.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using testutil::topologyOf;
 
 std::string src(const std::string& rel) { return std::string(TANGLE_SOURCE_DIR) + "/" + rel; }
 
@@ -21,15 +24,6 @@ int solve(const std::string& problem, int seed, const fs::path& out, const std::
                           (out.string() + ".log") + " 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-bool topologyOf(const std::string& p, int a0, int b0, int a1, int b1) {
-  const bool oneHole = std::abs(a0) + std::abs(b0) == 1;
-  if (p == "takeout") return oneHole && a1 == 0 && b1 == 0;
-  if (p == "flipreinsert") return oneHole && a1 == -a0 && b1 == -b0;
-  if (p == "changehole") return oneHole && std::abs(a1) + std::abs(b1) == 1 && (a0 != 0) != (a1 != 0);
-  if (p == "centerhook") return std::abs(a0) == 1 && b0 == -a0 && a1 == -a0 && b1 == -b0;
-  return false;
 }
 
 fs::path tmpDir(const std::string& name) {

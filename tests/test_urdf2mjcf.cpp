@@ -16,8 +16,12 @@
 #include "modelgen/urdf_chain.hpp"
 #include "sim/error.hpp"
 #include "sim/world.hpp"
+#include "tests/test_util.hpp"
 
 namespace {
+
+using testutil::slurp;
+using testutil::writeFile;
 
 namespace fs = std::filesystem;
 using tangle::modelgen::convertUrdfFile;
@@ -28,18 +32,6 @@ const std::string kMjcf = tangle::sim::sourcePath("models/pr2/pr2.xml");
 const char* kRegenerate =
     "models/pr2/pr2.xml is stale. Regenerate it from the source tree with:\n"
     "  build-pr2/bin/tangle urdf2mjcf models/pr2/pr2.urdf models/pr2/pr2.xml";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 class TempDir {
  public:
@@ -81,7 +73,7 @@ std::size_t lines(const std::string& s) {
 
 // Loads MJCF text from a file in `dir`; returns nullptr and the error on failure.
 tangle::sim::ModelPtr loadText(const TempDir& dir, const std::string& name, const std::string& xml) {
-  write(dir.path() / name, xml);
+  writeFile(dir.path() / name, xml);
   return tangle::sim::loadModel((dir.path() / name).string());
 }
 
@@ -129,7 +121,7 @@ TEST(urdf2mjcf, CliMalformedUrdfExitsTwoWithOneLine) {
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const fs::path in = dir.path() / ("bad" + std::to_string(i) + ".urdf");
-    write(in, bad[i]);
+    writeFile(in, bad[i]);
     const RunResult r = runTangle(dir, "urdf2mjcf " + quote(in.string()) + " " + quote((dir.path() / "o.xml").string()));
     EXPECT_EQ(r.code, 2) << bad[i];
     EXPECT_EQ(lines(r.err), 1u) << r.err;
@@ -157,7 +149,7 @@ TEST(urdf2mjcf, MeshGeometryIsRejectedNamingTheLink) {
     EXPECT_EQ(e.field(), "link 'arm'");
   }
   TempDir dir;
-  write(dir.path() / "mesh.urdf", kMeshUrdf);
+  writeFile(dir.path() / "mesh.urdf", kMeshUrdf);
   const RunResult r = runTangle(dir, "urdf2mjcf " + quote((dir.path() / "mesh.urdf").string()) + " " +
                                    quote((dir.path() / "o.xml").string()));
   EXPECT_EQ(r.code, 2);

@@ -177,8 +177,9 @@ class Search {
     // First grasp: either arm, any grasp, from the rest pose; the ring sits on its fixture.
     auto cands = candidates(0, state, std::nullopt);
     if (cands.empty()) {
-      failure = "no grasp of either arm reaches the ring at its start pose";
-      phase = "first_grasp";
+      // Candidate evaluation stops at the deadline, so an empty list then proves nothing.
+      failure = ptc_ ? "time limit reached" : "no grasp of either arm reaches the ring at its start pose";
+      phase = ptc_ ? "time_limit" : "first_grasp";
       return std::nullopt;
     }
     for (auto& c : cands) {
@@ -535,99 +536,99 @@ static void toResult(const Track& track, const ManipWorld& w, SolveResult& res, 
   std::stable_sort(res.events.begin(), res.events.end(), [](const PlanEvent& a, const PlanEvent& b) { return a.t < b.t; });
 }
 
-SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
-  const auto t0 = Clock::now();
+namespace {
+
+// One solve's clock, deadline and level-1 planner, shared by the solve and the replan.
+struct SolveRun {
+  Clock::time_point t0 = Clock::now();
+  Clock::time_point deadline;
+  ob::PlannerTerminationCondition ptc;
   SolveResult res;
-  const double limit = o.timeLimit > 0 ? o.timeLimit : s.timeLimit;
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
-  ob::PlannerTerminationCondition ptc([deadline] { return Clock::now() >= deadline; });
-  auto fail = [&](std::string why, std::string phase) {
+
+  SolveRun(const Scenario& s, const SolveOptions& o)
+      : deadline(t0 + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(o.timeLimit > 0 ? o.timeLimit : s.timeLimit))),
+        ptc([d = deadline] { return Clock::now() >= d; }) {}
+
+  SolveResult fail(std::string why, std::string phase) {
     res.failure = std::move(why);
     res.failedPhase = std::move(phase);
     res.tTotal = since(t0);
     return res;
-  };
+  }
 
-  // Level 1.
-  auto ringWorld = makeRingWorld(s);
-  checkScenarioPoses(s, *ringWorld);
-  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
-  RingPlannerParams params;
-  params.resolution = s.resolution;
-  RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
-  res.tSetup = since(t0);
-  const RingQueryResult ring = ringPlanner.query(s.ringStart, s.ringGoal, ptc);
-  res.tRing = ring.seconds;
-  if (!ring.solved) return fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
+  // Level 1 from `from` to the scenario's goal (card frame); false and res.failure on failure.
+  bool ringPath(const Scenario& s, const SolveOptions& o, const sim::Pose& from, bool checkPoses,
+                RingQueryResult& ring) {
+    auto ringWorld = makeRingWorld(s);
+    if (checkPoses) checkScenarioPoses(s, *ringWorld);
+    auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
+    RingPlannerParams params;
+    params.resolution = s.resolution;
+    RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
+    res.tSetup += since(t0);
+    ring = ringPlanner.query(from, s.ringGoal, ptc);
+    res.tRing = ring.seconds;
+    if (ring.solved) return true;
+    fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
+    return false;
+  }
 
-  // Level 2.
+  // The level-1 path in world coordinates; sets the result's start/goal and joint names.
+  std::vector<sim::Pose> worldPath(const RingQueryResult& ring, const ManipWorld& w) {
+    std::vector<sim::Pose> path;
+    for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
+    res.startRing = path.front();
+    res.goalRing = path.back();
+    res.joints = w.robot().planJointNames();
+    return path;
+  }
+
+  SolveResult succeed(const Track& track, const ManipWorld& w, const int* initialGrasp) {
+    toResult(track, w, res, initialGrasp);
+    res.graspSwitches = track.switches;
+    res.success = true;
+    res.tTotal = since(t0);
+    return res;
+  }
+};
+
+}  // namespace
+
+SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
+  SolveRun run(s, o);
+  RingQueryResult ring;
+  if (!run.ringPath(s, o, s.ringStart, true, ring)) return run.res;
+
   const auto tw = Clock::now();
   ManipWorld w(s, o.savedSceneXml);
-  res.tSetup += since(tw);
-  std::vector<sim::Pose> path;
-  for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
-  res.startRing = path.front();
-  res.goalRing = path.back();
-  res.joints = w.robot().planJointNames();
-  Search search(w, path, o, ptc, res);
+  run.res.tSetup += since(tw);
+  const std::vector<sim::Pose> path = run.worldPath(ring, w);
+  Search search(w, path, o, run.ptc, run.res);
   std::string why, phase;
   const auto track = search.run(why, phase);
-  if (!track) return fail(why, phase);
-
-  toResult(*track, w, res, nullptr);
-  res.graspSwitches = track->switches;
-  res.success = true;
-  res.tTotal = since(t0);
-  return res;
+  if (!track) return run.fail(why, phase);
+  return run.succeed(*track, w, nullptr);
 }
 
 SolveResult solveFromState(const Scenario& s, const ResumeState& st, const SolveOptions& o) {
-  const auto t0 = Clock::now();
-  SolveResult res;
-  const double limit = o.timeLimit > 0 ? o.timeLimit : s.timeLimit;
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
-  ob::PlannerTerminationCondition ptc([deadline] { return Clock::now() >= deadline; });
-  auto fail = [&](std::string why, std::string phase) {
-    res.failure = std::move(why);
-    res.failedPhase = std::move(phase);
-    res.tTotal = since(t0);
-    return res;
-  };
-  const auto tw = Clock::now();
+  SolveRun run(s, o);
   ManipWorld w(s, o.savedSceneXml);
-  res.tSetup += since(tw);
   if (st.qpos.size() != static_cast<size_t>(w.model()->nq))
-    return fail("the state has " + std::to_string(st.qpos.size()) + " qpos values, the scene " +
-                    std::to_string(w.model()->nq),
-                "input");
+    return run.fail("the state has " + std::to_string(st.qpos.size()) + " qpos values, the scene " +
+                        std::to_string(w.model()->nq),
+                    "input");
+  // Level 1 from the ring's current pose, in the frame of the (current) card.
   const sim::Pose ringNow = w.puzzle().ringPose(st.qpos);
+  RingQueryResult ring;
+  if (!run.ringPath(s, o, w.cardPose().inverse() * ringNow, false, ring)) return run.res;
 
-  // Level 1, in the card frame of the (current) card.
-  auto ringWorld = makeRingWorld(s);
-  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
-  RingPlannerParams params;
-  params.resolution = s.resolution;
-  RingPlanner ringPlanner(ringWorld, roadmap, params, o.seed);
-  res.tSetup = since(t0);
-  const RingQueryResult ring = ringPlanner.query(w.cardPose().inverse() * ringNow, s.ringGoal, ptc);
-  res.tRing = ring.seconds;
-  if (!ring.solved) return fail("ring path: " + ring.failure, ptc ? "time_limit" : "ring_planning");
-
-  // Level 2 from the state.
-  std::vector<sim::Pose> path;
-  for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
-  res.startRing = path.front();
-  res.goalRing = path.back();
-  res.joints = w.robot().planJointNames();
-  Search search(w, path, o, ptc, res);
+  const std::vector<sim::Pose> path = run.worldPath(ring, w);
+  Search search(w, path, o, run.ptc, run.res);
   std::string why, phase;
   const auto track = search.resume(st, why, phase);
-  if (!track) return fail(why, phase);
-  toResult(*track, w, res, st.grasp);
-  res.graspSwitches = track->switches;
-  res.success = true;
-  res.tTotal = since(t0);
-  return res;
+  if (!track) return run.fail(why, phase);
+  return run.succeed(*track, w, st.grasp);
 }
 
 }  // namespace tangle::planner
