@@ -31,7 +31,7 @@ struct SolveArgs {
   bool execute = false, noReplan = false, render = false;
   std::string size = "640x480";
   std::vector<std::string> disturb;
-  double replanTimeLimit = 15;
+  double replanTimeLimit = -1;  // <= 0: the scenario's time limit
 };
 
 void writeJson(const std::string& path, const nlohmann::json& j) {
@@ -122,6 +122,7 @@ int run(const SolveArgs& a) {
               s.name.c_str(), ex.passed ? "PASSED" : "FAILED", ex.finalPositionError * 1e3, ex.finalAngleError,
               ex.maxPenetration * 1e3, ex.ringDeviation * 1e3, ex.simTime, ex.wallTime, ex.disturbancesApplied.size(),
               ex.replans.size());
+  for (const auto& da : ex.disturbancesApplied) std::printf("  disturbance: %s\n", da.text.c_str());
   for (const auto& rp : ex.replans)
     std::printf("  replan at t = %.2f s (%s): %s in %.2f s%s%s\n", rp.t, rp.reason.c_str(), rp.success ? "ok" : "FAILED",
                 rp.seconds, rp.success ? "" : ": ", rp.failure.c_str());
@@ -144,11 +145,12 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--execute", a->execute, "play the plan in physics; writes DIR/execution.json, exit 1 if it fails");
   cmd->add_option("--disturb", a->disturb,
-                  "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m); repeatable");
+                  "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m) or "
+                  "\"...,target=ring,slip=S\" (m along the tube); stops at contact; repeatable");
   cmd->add_flag("--no-replan", a->noReplan, "with --execute: apply disturbances but do not replan");
   cmd->add_flag("--render", a->render, "with --execute: film the plan in physics (DIR/frames, DIR/video.mp4)");
   cmd->add_option("--size", a->size, "with --render: frame size WxH (default 640x480)");
-  cmd->add_option("--replan-time-limit", a->replanTimeLimit, "seconds per replan (default 15)")
+  cmd->add_option("--replan-time-limit", a->replanTimeLimit, "seconds per replan (default: the scenario's time limit)")
       ->check(CLI::PositiveNumber);
   cmd->callback([a] {
     const int rc = run(*a);

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
+
+#include <Eigen/Geometry>
 
 #include "sim/collision.hpp"
 #include "sim/error.hpp"
@@ -84,11 +87,13 @@ void weldAt(mjModel* m, int eq, const Pose& p1, const Pose& p2) {
 
 Pose bodyPose(const mjData* d, int b) { return Pose::fromMujoco(d->xpos + 3 * b, d->xquat + 4 * b); }
 
-std::string describeSpec(const DisturbanceSpec& s, double t) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "t=%.3f %s dx=%.4f dy=%.4f dz=%.4f", t,
-                s.target == DisturbanceSpec::Target::Ring ? "ring" : "card", s.offset.x(), s.offset.y(), s.offset.z());
-  return buf;
+// The first fraction of a straight move (0..1, in steps of at most `step` of the whole) at
+// which `blocked` holds, minus one step: where a push stops; 1 if nothing blocks it.
+double freeFraction(double length, double step, const std::function<bool(double)>& blocked) {
+  const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+  for (int i = 1; i <= n; ++i)
+    if (blocked(static_cast<double>(i) / n)) return static_cast<double>(i - 1) / n;
+  return 1.0;
 }
 
 }  // namespace
@@ -96,7 +101,7 @@ std::string describeSpec(const DisturbanceSpec& s, double t) {
 DisturbanceSpec parseDisturbance(const std::string& text) {
   const std::string where = "--disturb";
   DisturbanceSpec d;
-  bool haveTime = false, haveTarget = false;
+  bool haveTime = false, haveTarget = false, haveOffset = false;
   size_t pos = 0;
   while (pos <= text.size()) {
     const size_t comma = std::min(text.find(',', pos), text.size());
@@ -136,12 +141,19 @@ DisturbanceSpec parseDisturbance(const std::string& text) {
     } else if (key == "dx" || key == "dy" || key == "dz") {
       if (std::abs(v) > 0.1) throw InputError(where, key, "must be at most 0.1 m");
       d.offset[key[1] - 'x'] = v;
+      haveOffset = true;
+    } else if (key == "slip") {
+      if (std::abs(v) > 0.1) throw InputError(where, key, "must be at most 0.1 m");
+      d.slip = v;
+      d.bySlip = true;
     } else {
-      throw InputError(where, key, "unknown key (t, frac, target, dx, dy, dz)");
+      throw InputError(where, key, "unknown key (t, frac, target, dx, dy, dz, slip)");
     }
   }
   if (!haveTime) throw InputError(where, text, "needs t=SECONDS or frac=FRACTION");
   if (!haveTarget) throw InputError(where, text, "needs target=ring|card");
+  if (d.bySlip && haveOffset) throw InputError(where, "slip", "give either slip or dx/dy/dz, not both");
+  if (d.bySlip && d.target == DisturbanceSpec::Target::Card) throw InputError(where, "slip", "is for target=ring");
   return d;
 }
 
@@ -201,7 +213,11 @@ nlohmann::json ExecutionResult::toJson() const {
     rp.push_back({{"t", x.t}, {"reason", x.reason}, {"seconds", x.seconds}, {"success", x.success}, {"failure", x.failure}});
   j["replans"] = rp;
   j["replan_count"] = replans.size();
-  j["disturbances"] = disturbancesApplied;
+  json dj = json::array();
+  for (const AppliedDisturbance& x : disturbancesApplied)
+    dj.push_back({{"t", x.t}, {"target", x.target}, {"kind", x.kind}, {"asked_m", x.asked}, {"applied_m", x.applied},
+                  {"stopped_by", x.stoppedBy}, {"text", x.text}});
+  j["disturbances"] = dj;
   j["options"] = {{"gravity_compensation", options.gravityCompensation},
                   {"velocity_feedforward", options.velocityFeedforward},
                   {"settle_time_s", options.settleTime},
@@ -259,6 +275,8 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
   }
   const int palm[2] = {requireId(m, mjOBJ_BODY, "r_gripper_palm_link", sceneXml),
                        requireId(m, mjOBJ_BODY, "l_gripper_palm_link", sceneXml)};
+  const int toolSite[2] = {requireId(m, mjOBJ_SITE, "r_gripper_tool_frame", sceneXml),
+                           requireId(m, mjOBJ_SITE, "l_gripper_tool_frame", sceneXml)};
 
   // Body categories and the hand bodies allowed to touch the ring while holding it.
   std::vector<int> category(static_cast<size_t>(m->nbody), kOther);
@@ -319,8 +337,18 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
   int graspId[2] = {-1, -1};
   Arm lastGrasper = Arm::Right;
   bool replanPending = false;
-  double replanAt = 0;
+  double replanAt = 0, replanLatest = 0;
+  double holdT = 0;  // plan time at which the reference stopped (while a replan is pending)
   std::string replanReason;
+  const int ringDof = m->jnt_dofadr[puzzle.ringJoint];
+  // Stop following the plan: the servos hold the reference of now while the ring settles.
+  auto stopForReplan = [&](double t, std::string reason) {
+    replanPending = true;
+    holdT = t;
+    replanAt = t + o.replanSettle;
+    replanLatest = t + o.replanSettleMax;
+    replanReason = std::move(reason);
+  };
   const bool canReplan = static_cast<bool>(o.replanner);
 
   std::vector<double> jointMax(servos.size(), 0.0), jointMaxTime(servos.size(), 0.0);
@@ -337,11 +365,12 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
   for (long step = 0; step <= nSteps; ++step) {
     const double t = step * dt;
     d->time = t;
+    const double tRef = replanPending ? holdT : t;  // where in the plan the reference is
 
     // Events due now act from this step on (fresh kinematics for the weld anchors).
-    if (nextEvent < plan.events.size() && plan.events[nextEvent].t <= t + 1e-9) {
+    if (nextEvent < plan.events.size() && plan.events[nextEvent].t <= tRef + 1e-9) {
       mj_kinematics(m, d);
-      while (nextEvent < plan.events.size() && plan.events[nextEvent].t <= t + 1e-9) {
+      while (nextEvent < plan.events.size() && plan.events[nextEvent].t <= tRef + 1e-9) {
         const PlanEvent& e = plan.events[nextEvent++];
         const int a = e.arm == Arm::Right ? 0 : 1;
         if (e.type == EventType::Grasp) {
@@ -368,34 +397,105 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
            !(pushes[nextPush].spec.target == DisturbanceSpec::Target::Ring && holder == Holder::Both)) {
       const DisturbanceSpec& ds = pushes[nextPush++].spec;
       mj_kinematics(m, d);
-      r.disturbancesApplied.push_back(describeSpec(ds, t));
+      AppliedDisturbance ad;
+      ad.t = t;
+      std::vector<double> q(d->qpos, d->qpos + m->nq);
       if (ds.target == DisturbanceSpec::Target::Ring) {
-        Pose moved = bodyPose(d, puzzle.ringBody);
-        moved.p += ds.offset;
-        if (holder == Holder::None) {
-          weldAt(m, eqFixture, moved, Pose{});
-        } else {
-          const int a = holder == Holder::Right ? 0 : 1;
-          weldAt(m, eqGrasp[a], bodyPose(d, palm[a]), moved);
+        const Pose ring = bodyPose(d, puzzle.ringBody);
+        const int a = holder == Holder::Left ? 1 : 0;
+        // A move of the ring: a turn about its own axis (slip), or a translation (push).
+        Eigen::Vector3d shift = ds.offset;
+        double slip = ds.slip;
+        const bool held = holder != Holder::None;
+        if (held && !ds.bySlip) {
+          // Only the tube's own direction at the grasp gets through the pads.
+          const Eigen::Vector3d tool = ring.inverse() * Eigen::Vector3d(d->site_xpos + 3 * toolSite[a]);
+          const Eigen::Vector3d tangentLocal = Eigen::Vector3d(-tool.y(), tool.x(), 0).normalized();
+          slip = ds.offset.dot(ring.q * tangentLocal);
         }
+        const bool turn = held || ds.bySlip;
+        ad.target = "ring";
+        ad.kind = held ? "slip" : "push";
+        ad.asked = turn ? std::abs(slip) : shift.norm();
+        auto movedBy = [&](double f) {
+          Pose p = ring;
+          if (turn) p.q = (ring.q * Eigen::Quaterniond(Eigen::AngleAxisd(f * slip / puzzle.ring.centreRadius,
+                                                                          Eigen::Vector3d::UnitZ()))).normalized();
+          else p.p += f * shift;
+          return p;
+        };
+        // Only the ring's contacts count, and not those with the hand that holds it.
+        ContactAllowance onlyRing(m);
+        std::vector<int> others;
+        for (int b = 0; b < m->nbody; ++b)
+          if (b != puzzle.ringBody) others.push_back(b);
+        onlyRing.allow(others, others);
+        if (held) {
+          const std::vector<int> handBodies = subtreeBodies(m, palm[a]), ringBody{puzzle.ringBody};
+          onlyRing.allow(handBodies, ringBody);
+        }
+        const CollisionChecker checker(m, CheckerOptions{0.0, o.disturbanceClearance});
+        const CheckResult before = checker.check(q, &onlyRing);
+        CheckResult stop;
+        const double f = freeFraction(ad.asked, 0.0005, [&](double fr) {
+          puzzle.setRingPose(q, movedBy(fr));
+          const CheckResult c = checker.check(q, &onlyRing);
+          if (c.valid || c.depth <= before.depth + 1e-5) return false;
+          stop = c;
+          return true;
+        });
+        ad.applied = f * ad.asked;
+        if (f < 1) ad.stoppedBy = checker.describe(stop);
+        const Pose moved = movedBy(f);
+        if (!held) weldAt(m, eqFixture, moved, Pose{});
+        else weldAt(m, eqGrasp[a], bodyPose(d, palm[a]), moved);
+        ad.text = "t=" + fmt("%.3f", t) + " ring " + ad.kind + " " + fmt("%.1f", ad.applied * 1e3) + " of " +
+                  fmt("%.1f", ad.asked * 1e3) + " mm" + (ad.stoppedBy.empty() ? "" : " (stopped: " + ad.stoppedBy + ")");
+        r.disturbancesApplied.push_back(ad);
         continue;  // noticed by the ring deviation check at the next samples
       }
       // The card (static, the stand is its child) moves in the model; the goal moves with it.
-      const Pose cardBefore = puzzle.cardPose(m);
-      for (int i = 0; i < 3; ++i) m->body_pos[3 * puzzle.cardBody + i] += ds.offset[i];
-      mj_kinematics(m, d);
-      const Pose cardNow = puzzle.cardPose(m);
-      plan.goalRing = cardNow * cardBefore.inverse() * plan.goalRing;
-      // Are the plan's upcoming states still valid against the moved card?
-      std::string why = "card moved " + fmt("%.1f", ds.offset.norm() * 1e3) + " mm";
-      CollisionChecker checker(m);
-      // Only contacts with the card (and its stand) count: the rest was checked by the planner.
+      // Only the card's (and stand's) contacts count: the rest was checked by the planner.
       ContactAllowance notCard(m);
       std::vector<int> others;
       for (int b = 0; b < m->nbody; ++b)
         if (category[static_cast<size_t>(b)] != kCard) others.push_back(b);
       notCard.allow(others, others);
-      std::vector<double> q(d->qpos, d->qpos + m->nq);
+      const Pose cardBefore = puzzle.cardPose(m);
+      const Eigen::Vector3d cardPos(m->body_pos + 3 * puzzle.cardBody);
+      auto placeCard = [&](double f) {
+        for (int i = 0; i < 3; ++i) m->body_pos[3 * puzzle.cardBody + i] = cardPos[i] + f * ds.offset[i];
+      };
+      // (The checker copies the model, so each trial placement gets a checker of its own.)
+      auto cardCheck = [&](double f) {
+        placeCard(f);
+        const CollisionChecker checker(m, CheckerOptions{0.0, o.disturbanceClearance});
+        const CheckResult c = checker.check(q, &notCard);
+        return std::make_pair(c, c.valid ? std::string() : checker.describe(c));
+      };
+      const CheckResult before = cardCheck(0).first;
+      std::string stopDesc;
+      const double f = freeFraction(ds.offset.norm(), 0.0005, [&](double fr) {
+        const auto [c, desc] = cardCheck(fr);
+        if (c.valid || c.depth <= before.depth + 1e-5) return false;
+        stopDesc = desc;
+        return true;
+      });
+      placeCard(f);
+      ad.target = "card";
+      ad.kind = "push";
+      ad.asked = ds.offset.norm();
+      ad.applied = f * ad.asked;
+      if (f < 1) ad.stoppedBy = stopDesc;
+      ad.text = "t=" + fmt("%.3f", t) + " card push " + fmt("%.1f", ad.applied * 1e3) + " of " +
+                fmt("%.1f", ad.asked * 1e3) + " mm" + (ad.stoppedBy.empty() ? "" : " (stopped: " + ad.stoppedBy + ")");
+      r.disturbancesApplied.push_back(ad);
+      mj_kinematics(m, d);
+      const Pose cardNow = puzzle.cardPose(m);
+      plan.goalRing = cardNow * cardBefore.inverse() * plan.goalRing;
+      // Are the plan's upcoming states still valid against the moved card?
+      std::string why = "card moved " + fmt("%.1f", ad.applied * 1e3) + " mm";
+      CollisionChecker checker(m);
       bool collides = false;
       for (size_t j = nextSample; j < plan.samples.size() && !collides; ++j) {
         const PlanSample& ps = plan.samples[j];
@@ -409,15 +509,15 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
         }
       }
       if (!collides) why += ": the plan stays collision-free but the goal moved with the card";
-      if (canReplan && !replanPending && static_cast<int>(r.replans.size()) < o.maxReplans) {
-        replanPending = true;
-        replanAt = t + o.replanSettle;
-        replanReason = why;
-      }
+      if (canReplan && !replanPending && static_cast<int>(r.replans.size()) < o.maxReplans) stopForReplan(t, why);
     }
 
-    // Replanning: the state now, a new plan from it, spliced in at t.
-    if (replanPending && t >= replanAt - 1e-9) {
+    // Replanning: the state now, a new plan from it, spliced in at t. It waits until the ring
+    // has come to rest in its new place (or replanSettleMax has passed).
+    const double ringSpeed = Eigen::Vector3d(d->qvel + ringDof).norm();
+    const double ringSpin = Eigen::Vector3d(d->qvel + ringDof + 3).norm();
+    const bool ringStill = ringSpeed < o.settledSpeed && ringSpin < o.settledSpin;
+    if (replanPending && t >= replanAt - 1e-9 && (ringStill || t >= replanLatest - 1e-9)) {
       replanPending = false;
       mj_kinematics(m, d);
       ExecState es;
@@ -462,16 +562,26 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
         tEnd = plan.duration() + o.settleTime;
         nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
         frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
-      } else if (rec.failure.empty()) {
-        rec.failure = "the replanner returned no plan";
+      } else {
+        if (rec.failure.empty()) rec.failure = "the replanner returned no plan";
+        // The old plan carries on from where it stopped: its rest is delayed by the stop.
+        const double delay = t - holdT;
+        for (size_t j = seg + 1; j < plan.samples.size(); ++j) plan.samples[j].t += delay;
+        for (size_t j = nextEvent; j < plan.events.size(); ++j) plan.events[j].t += delay;
+        tEnd = plan.duration() + o.settleTime;
+        nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
+        frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
       }
+      nextSample = seg + 1;
       r.replans.push_back(rec);
     }
 
-    // Reference at t: linear between samples, held before the first and after the last.
-    while (seg + 1 < plan.samples.size() && plan.samples[seg + 1].t <= t) ++seg;
+    // Reference at t: linear between samples, held before the first and after the last, and
+    // held still while a replan is pending.
+    const double tr = replanPending ? holdT : t;
+    while (seg + 1 < plan.samples.size() && plan.samples[seg + 1].t <= tr) ++seg;
     const PlanSample& s0 = plan.samples[seg];
-    const bool inside = seg + 1 < plan.samples.size() && t >= s0.t;
+    const bool inside = seg + 1 < plan.samples.size() && tr >= s0.t;
     for (size_t k = 0; k < servos.size(); ++k) {
       const size_t pi = static_cast<size_t>(servos[k].planIndex);
       if (!inside) {
@@ -481,9 +591,9 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
       }
       const PlanSample& s1 = plan.samples[seg + 1];
       const double span = s1.t - s0.t;
-      const double u = span > 0 ? (t - s0.t) / span : 1.0;
+      const double u = span > 0 ? (tr - s0.t) / span : 1.0;
       qref[k] = s0.q[pi] + u * (s1.q[pi] - s0.q[pi]);
-      vref[k] = span > 0 ? (s1.q[pi] - s0.q[pi]) / span : 0.0;
+      vref[k] = span > 0 && !replanPending ? (s1.q[pi] - s0.q[pi]) / span : 0.0;
     }
     for (size_t k = 0; k < servos.size(); ++k)
       if (servos[k].actuator >= 0) d->ctrl[servos[k].actuator] = qref[k] + servos[k].ffGain * vref[k];
@@ -531,10 +641,8 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
       // disturbance did until then is not held against the tracking.
       if (canReplan && !replanPending && static_cast<int>(r.replans.size()) < o.maxReplans &&
           (dp > o.replanPosition || da > o.replanAngle)) {
-        replanPending = true;
-        replanAt = t + o.replanSettle;
-        replanReason = "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) + " rad off the plan at sample " +
-                       std::to_string(nextSample);
+        stopForReplan(t, "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) + " rad off the plan at sample " +
+                             std::to_string(nextSample));
       }
       if (replanPending) {
         ++nextSample;

@@ -62,11 +62,18 @@ class FrameSink {
 // never clears it), xfrc_applied likewise.
 using Disturbance = std::function<void(const mjModel* m, mjData* d, double t)>;
 
-// A push applied once at time t (tangle solve --disturb "t=T,target=ring|card,dx=..,dy=..,dz=..").
-//  - ring: the ring moves by `offset` (world, m). Held by one gripper: that gripper's weld is
-//    re-anchored with the ring offset in the hand (a slip). On its fixture (nobody holds it):
-//    the fixture weld is re-anchored at the offset pose. During a hand-off (both hold) the push
-//    waits until one gripper holds.
+// A push applied once at time t (tangle solve --disturb "t=T,target=ring|card,dx=..,dy=..,dz=.."
+// or "...,target=ring,slip=S"). A push is physical: it moves the object along the straight line
+// of the offset and stops where the object would come closer than ExecOptions::
+// disturbanceClearance to anything it was not already that close to (the card blocks a threaded
+// ring; a ring blocks the card). What was applied is recorded (AppliedDisturbance).
+//  - ring held by one gripper: a slip. The pads let the tube slide through them and hold it
+//    otherwise, so the ring turns about its own axis until the tube has slid `slip` metres
+//    through the hand (signed, + = counter-clockwise about the ring's z); an offset dx/dy/dz
+//    is projected onto the tube's direction at the grasp. That gripper's weld is re-anchored.
+//  - ring on its fixture (nobody holds it): the fixture weld is re-anchored at the moved pose
+//    (moved by the offset, or turned about its axis by slip / R).
+//  - ring during a hand-off (both hold): the push waits until one gripper holds.
 //  - card: the card body (static; the stand is its child) is moved by `offset` in the model
 //    (m->body_pos): the world changed, and so did the goal, which is fixed to the card.
 struct DisturbanceSpec {
@@ -75,6 +82,18 @@ struct DisturbanceSpec {
   double fraction = -1;
   Target target = Target::Ring;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  bool bySlip = false;       // ring only: `slip` given instead of an offset
+  double slip = 0;           // m along the tube
+};
+// What a disturbance did when it was applied.
+struct AppliedDisturbance {
+  double t = 0;
+  std::string target;        // "ring" or "card"
+  std::string kind;          // "slip" (ring held), "push" (ring on its fixture, or the card)
+  double asked = 0;          // m: |offset|, or |slip| (after projection onto the tube)
+  double applied = 0;        // m: how far it moved before contact stopped it
+  std::string stoppedBy;     // the contact that stopped it ("" if it went the whole way)
+  std::string text;          // "t=4.500 ring slip 10.0 of 10.0 mm"
 };
 // "t=4.5,target=ring,dx=0.01" or "frac=0.4,target=card,dy=-0.01"; throws InputError.
 DisturbanceSpec parseDisturbance(const std::string& text);
@@ -121,7 +140,16 @@ struct ExecOptions {
   // within ~2.9 mm: servo tracking and the soft grasp welds)
   double replanPosition = 0.004;
   double replanAngle = 0.05;       // rad
-  double replanSettle = 0.05;      // s of physics between noticing and replanning (the ring settles)
+  // Between noticing and replanning the servos hold still and the ring settles: at least
+  // replanSettle s, then until the ring moves slower than settledSpeed / settledSpin, at most
+  // replanSettleMax s.
+  double replanSettle = 0.05;
+  double replanSettleMax = 0.5;
+  double settledSpeed = 0.005;     // m/s
+  double settledSpin = 0.05;       // rad/s
+  // m: a push stops this close to what it was not already touching; a little above the level-1
+  // planning clearance (0.5 mm), so that the replanner can start from where it left the ring.
+  double disturbanceClearance = 0.0006;
   int maxReplans = 3;
 };
 
@@ -157,7 +185,7 @@ struct ExecutionResult {
   double timestep = 0, simTime = 0, wallTime = 0;
   ExecOptions options;
   std::vector<ReplanRecord> replans;
-  std::vector<std::string> disturbancesApplied;  // "t=4.50 ring dx=0.0100 dy=0 dz=0"
+  std::vector<AppliedDisturbance> disturbancesApplied;
   Plan executed;                                 // the plan as played (spliced after replans)
 
   nlohmann::json toJson() const;

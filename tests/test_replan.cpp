@@ -1,7 +1,7 @@
 // Replanning after a disturbance (docs/robustness.md): `tangle solve --execute --disturb ...`
 // pushes the ring in the hand (a slip) or moves the card mid-run; the executor notices, replans
 // from the current state (planner/manipulation/replan.cpp) and must still end at the goal in
-// physics. DISABLED_Measure is the measurement behind the table in docs/robustness.md.
+// physics. The measurement over many seeded disturbances is bench/bench_replan.cpp.
 #include <gtest/gtest.h>
 #include <ompl/util/RandomNumbers.h>
 #include <sys/wait.h>
@@ -76,7 +76,7 @@ class RingSlip : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
 
-// A ~1 cm slip of the ring in the hand at 40 % of the motion: replanned, still at the goal.
+// A 1 cm slip of the ring through the hand at 40 % of the motion: replanned, still at the goal.
 TEST_P(RingSlip, RecoversAndReachesTheGoal) {
   const Case c = GetParam();
   const fs::path out = tmpDir(c.problem);
@@ -89,10 +89,10 @@ TEST_P(RingSlip, RecoversAndReachesTheGoal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllProblems, RingSlip,
-                         ::testing::Values(Case{"takeout", "frac=0.4,target=ring,dz=0.01"},
-                                           Case{"flipreinsert", "frac=0.4,target=ring,dz=0.01"},
-                                           Case{"changehole", "frac=0.4,target=ring,dz=0.01"},
-                                           Case{"centerhook", "frac=0.4,target=ring,dz=0.01"}),
+                         ::testing::Values(Case{"takeout", "frac=0.4,target=ring,slip=0.01"},
+                                           Case{"flipreinsert", "frac=0.4,target=ring,slip=0.01"},
+                                           Case{"changehole", "frac=0.4,target=ring,slip=0.01"},
+                                           Case{"centerhook", "frac=0.4,target=ring,slip=0.01"}),
                          [](const auto& info) { return info.param.problem; });
 
 // The card moves 1 cm mid-run: the world changed (and the goal with it); replanned.
@@ -117,8 +117,12 @@ TEST(Disturbance, ParsesAndRejects) {
   EXPECT_LT(f.t, 0);
   EXPECT_DOUBLE_EQ(f.fraction, 0.4);
   EXPECT_EQ(f.target, tangle::sim::DisturbanceSpec::Target::Card);
+  const auto s = tangle::sim::parseDisturbance("frac=0.5,target=ring,slip=-0.01");
+  EXPECT_TRUE(s.bySlip);
+  EXPECT_DOUBLE_EQ(s.slip, -0.01);
   for (const char* bad : {"", "t=1", "target=ring", "t=x,target=ring", "t=1,target=cup", "t=1,target=ring,dw=1",
-                          "t=-1,target=ring", "frac=2,target=ring", "t=1,target=ring,dx=0.5", "t=1,,target=ring"})
+                          "t=-1,target=ring", "frac=2,target=ring", "t=1,target=ring,dx=0.5", "t=1,,target=ring",
+                          "t=1,target=card,slip=0.01", "t=1,target=ring,slip=0.01,dx=0.01", "t=1,target=ring,slip=1"})
     EXPECT_THROW(tangle::sim::parseDisturbance(bad), tangle::InputError) << bad;
 }
 
@@ -131,70 +135,56 @@ TEST(Disturbance, BadSpecIsExitCode2) {
   fs::remove_all(out);
 }
 
-// Measurement (docs/robustness.md): per problem, solve once (seed 1), then N seeded ring slips of
-// 1 cm (direction uniform on the sphere, time uniform in 20..70 % of the motion), each executed
-// with replanning. TANGLE_REPLAN_RUNS (default 20), TANGLE_REPLAN_PROBLEMS (default all four).
-TEST(Replan, DISABLED_Measure) {
-  const int runs = std::getenv("TANGLE_REPLAN_RUNS") ? std::atoi(std::getenv("TANGLE_REPLAN_RUNS")) : 20;
-  std::string list = std::getenv("TANGLE_REPLAN_PROBLEMS") ? std::getenv("TANGLE_REPLAN_PROBLEMS")
-                                                           : "takeout,flipreinsert,changehole,centerhook";
-  std::stringstream ss(list);
-  std::string problem;
-  std::printf("| problem | target | runs | replanned | reached the goal (passed) | replan success | median replan s | max replan s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  while (std::getline(ss, problem, ',')) {
-    const auto s = tangle::planner::loadScenario(src("scenarios/" + problem + ".yaml"));
-    const fs::path out = tmpDir("measure_" + problem);
-    fs::create_directories(out);
-    ompl::RNG::setSeed(1);
-    tangle::planner::SolveOptions o;
-    o.seed = 1;
-    o.savedSceneXml = (out / "scene.xml").string();
-    const auto solved = tangle::planner::solveTwoLevel(s, o);
-    ASSERT_TRUE(solved.success) << problem << ": " << solved.failure;
-    const auto plan = tangle::planner::toPlan(solved, s, "lazy", 1);
-    tangle::planner::SolveOptions ro = o;
-    ro.timeLimit = 15;
-    const auto replanner = tangle::planner::makeReplanner(s, ro);
-    for (const char* target : {"ring", "card"}) {
-      const bool card = std::string(target) == "card";
-      const int n = card ? std::max(1, runs / 4) : runs;
-      int replanned = 0, passed = 0, ok = 0, attempts = 0;
-      std::vector<double> secs;
-      for (int k = 1; k <= n; ++k) {
-        std::mt19937_64 rng(static_cast<std::uint64_t>(k) * 7919u + (card ? 17u : 0u));
-        std::uniform_real_distribution<double> uni(0, 1);
-        std::normal_distribution<double> gauss;
-        Eigen::Vector3d dir(gauss(rng), gauss(rng), gauss(rng));
-        dir.normalize();
-        tangle::sim::DisturbanceSpec ds;
-        ds.t = -1;
-        ds.fraction = 0.2 + 0.5 * uni(rng);
-        ds.target = card ? tangle::sim::DisturbanceSpec::Target::Card : tangle::sim::DisturbanceSpec::Target::Ring;
-        ds.offset = 0.01 * dir;
-        tangle::sim::ExecOptions eo;
-        eo.disturbances = {ds};
-        eo.replanner = replanner;
-        const auto r = tangle::sim::execute(plan, o.savedSceneXml, eo, nullptr);
-        replanned += !r.replans.empty();
-        passed += r.passed;
-        for (const auto& x : r.replans) {
-          ++attempts;
-          ok += x.success;
-          secs.push_back(x.seconds);
-        }
-        std::fprintf(stderr, "%s %s #%d frac %.2f dir (%.2f %.2f %.2f): %s, %zu replans%s%s\n", problem.c_str(), target, k,
-                     ds.fraction, dir.x(), dir.y(), dir.z(), r.passed ? "passed" : "FAILED", r.replans.size(),
-                     r.replans.empty() ? "" : " — ", r.replans.empty() ? "" : (r.replans.back().success ? "ok" : r.replans.back().failure.c_str()));
-        for (const auto& why : r.reasons) std::fprintf(stderr, "    - %s\n", why.c_str());
+// A push is physical: the TakeOut ring, threaded through a hole and on its fixture, is pushed
+// 5 cm along each world axis before the first grasp. The card must stop it in some directions,
+// and in none may the ring end up inside the card.
+TEST(Disturbance, PushStopsAtContact) {
+  const auto s = tangle::planner::loadScenario(src("scenarios/takeout.yaml"));
+  const fs::path out = tmpDir("push");
+  fs::create_directories(out);
+  tangle::planner::SolveOptions o;
+  o.seed = 1;
+  o.savedSceneXml = (out / "scene.xml").string();
+  const auto solved = tangle::planner::solveTwoLevel(s, o);
+  ASSERT_TRUE(solved.success) << solved.failure;
+  tangle::sim::Plan plan = tangle::planner::toPlan(solved, s, "lazy", 1);
+  // Only the approach: up to the first grasp, with the ring still on its fixture.
+  ASSERT_FALSE(plan.events.empty());
+  const double tGrasp = plan.events.front().t;
+  while (plan.samples.size() > 2 && plan.samples.back().t >= tGrasp - 0.2) plan.samples.pop_back();
+  plan.events.clear();
+  plan.goalRing = plan.samples.back().ring;
+  ASSERT_GT(plan.duration(), 0.3);
+  int stopped = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {-1.0, 1.0}) {
+      tangle::sim::DisturbanceSpec ds;
+      ds.t = 0.1;
+      ds.target = tangle::sim::DisturbanceSpec::Target::Ring;
+      ds.offset[axis] = 0.05 * sign;
+      tangle::sim::ExecOptions eo;
+      eo.disturbances = {ds};
+      const auto r = tangle::sim::execute(plan, o.savedSceneXml, eo, nullptr);
+      const std::string what = "axis " + std::to_string(axis) + " sign " + std::to_string(sign);
+      ASSERT_EQ(r.disturbancesApplied.size(), 1u) << what;
+      const auto& a = r.disturbancesApplied[0];
+      EXPECT_EQ(a.kind, "push") << what;
+      EXPECT_NEAR(a.asked, 0.05, 1e-12) << what;
+      EXPECT_LE(a.applied, a.asked + 1e-12) << what;
+      stopped += a.applied < a.asked;
+      std::printf("%s: %s\n", what.c_str(), a.text.c_str());
+      if (a.applied < a.asked) {
+        EXPECT_FALSE(a.stoppedBy.empty()) << what;
       }
-      std::sort(secs.begin(), secs.end());
-      const double med = secs.empty() ? 0 : secs.size() % 2 ? secs[secs.size() / 2]
-                                                              : 0.5 * (secs[secs.size() / 2 - 1] + secs[secs.size() / 2]);
-      std::printf("| %s | %s 1 cm | %d | %d | %d | %d / %d | %.2f | %.2f |\n", problem.c_str(), target, n, replanned, passed,
-                  ok, attempts, med, secs.empty() ? 0.0 : secs.back());
-      std::fflush(stdout);
+      for (const auto& [pair, depth] : r.penetrationByCategory)
+        if (pair.find("card") != std::string::npos && pair.find("ring") != std::string::npos) {
+          EXPECT_LT(depth, 0.001) << what << ": " << a.text;
+        }
+      // The fixture holds the ring where the push left it.
+      const double moved = (r.finalRing.p - plan.goalRing.p).norm();
+      EXPECT_NEAR(moved, a.applied, 0.003) << what << ": " << a.text;
     }
-    fs::remove_all(out);
   }
+  EXPECT_GE(stopped, 2) << "a threaded ring went 5 cm along almost every axis";
+  fs::remove_all(out);
 }
