@@ -14,3 +14,9 @@ tangle_target_defaults(tangle_bench)
 target_include_directories(tangle_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(tangle_bench PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(tangle_bench tangle bench_ring)
+
+# bench_replan: replanning after seeded slips and card pushes, in physics (docs/robustness.md).
+add_executable(bench_replan bench_replan.cpp)
+tangle_target_defaults(bench_replan)
+target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(bench_replan PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,11 +1,17 @@
 #include "planner/manipulation/replan.hpp"
 
+#include <chrono>
+#include <memory>
+
 #include "sim/error.hpp"
 #include "sim/puzzle.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::planner {
 namespace {
+
+// Seeds one replan tries (each a full level 1 + level 2 from the state) before it gives up.
+constexpr int kReplanSeeds = 6;
 
 sim::Holder holderFrom(const std::string& h) {
   if (h == "right") return sim::Holder::Right;
@@ -59,7 +65,8 @@ sim::Replanner makeReplanner(const Scenario& scenario, const SolveOptions& optio
     }
   SolveOptions o = options;
   o.savedSceneXml.clear();
-  return [base, o](const sim::ExecState& es, std::string& failure) -> std::optional<sim::Plan> {
+  auto calls = std::make_shared<std::uint64_t>(0);
+  return [base, o, calls](const sim::ExecState& es, std::string& failure) -> std::optional<sim::Plan> {
     Scenario s = base;
     s.cardPose = es.card;
     s.hasCardPose = true;
@@ -69,7 +76,23 @@ sim::Replanner makeReplanner(const Scenario& scenario, const SolveOptions& optio
     st.primary = sim::armName(es.primary);
     st.grasp[0] = es.grasp[0];
     st.grasp[1] = es.grasp[1];
-    const SolveResult r = solveFromState(s, st, o);
+    // A level-2 dead end often belongs to the ring path, and another seed connects the ring's
+    // new pose to the roadmap differently: retry with the next seeds while time is left.
+    // (Seeds follow from the call count, so the same run replans the same way.)
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t call = (*calls)++;
+    const double limit = o.timeLimit > 0 ? o.timeLimit : s.timeLimit;
+    SolveResult r;
+    for (int k = 0; k < kReplanSeeds; ++k) {
+      SolveOptions ok = o;
+      ok.seed = o.seed + 7919 * call + static_cast<std::uint64_t>(k);
+      const double left = limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (k > 0 && left < 0.5) break;
+      ok.timeLimit = left;
+      r = solveFromState(s, st, ok);
+      if (r.success || r.failedPhase == "input" || r.failedPhase == "time_limit" || r.failedPhase == "ring_planning")
+        break;
+    }
     if (!r.success) {
       failure = r.failedPhase + ": " + r.failure;
       return std::nullopt;

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <thread>
 
 #include "planner/arm/arm_planner.hpp"
@@ -141,6 +143,11 @@ class Search {
         return std::nullopt;
       }
       state = t.frames.back().state;
+    } else {
+      // The free arm's fingers go from where physics left them (e.g. half open in a release) to
+      // open, in steps: every later motion assumes a free hand is open.
+      const Side o = other(arm);
+      fingers(t, state, o, w_.robot().fingers(state, o), Robot::kFingerOpen, holderOf(arm), "ring");
     }
     // The holder keeps the ring where it really is in the hand: its actual tool-to-ring transform.
     Grasp actual = w_.grasps()[static_cast<size_t>(gid)];
@@ -242,9 +249,12 @@ class Search {
     }
     // Hand-off points: the end of this hold, then earlier ones.
     const int stride = std::max(kSwitchBackoff, (follow.last - i) / kSwitchTries);
-    // (Replanning: a holder that cannot carry the ring even one step may hand it off at once.)
-    const int lowest = handoffAtStart && follow.last == i ? i - 1 : i;
-    for (int k = follow.last, tries = 0; k > lowest && tries < kSwitchTries && !ptc_; k -= stride, ++tries) {
+    std::vector<int> points;
+    for (int k = follow.last; k > i && static_cast<int>(points.size()) < kSwitchTries; k -= stride) points.push_back(k);
+    // (Replanning: the holder may also hand the ring off at once, where it stands.)
+    if (handoffAtStart) points.push_back(i);
+    for (const int k : points) {
+      if (ptc_) break;
       std::vector<double> atK = state;
       w_.robot().setArm(atK, arm, follow.q[k - i]);
       w_.setRing(atK, path_[k]);
@@ -259,6 +269,10 @@ class Search {
         if (c.handoff) {
           h = *c.handoff;
         } else if (!handoff(h, arm, c, atK)) {
+          continue;
+        }
+        if (deadEnds_.count({k, static_cast<int>(c.arm), c.grasp->id})) {
+          ++st_.backtracks;
           continue;
         }
         const std::vector<double> held = h.frames.back().state;
@@ -279,6 +293,7 @@ class Search {
       lastFailure_ = "dead end: no hand-off found after path step " + std::to_string(follow.last) + " (" + follow.stop + ")";
       lastPhase_ = "handoff";
     }
+    if (!ptc_) deadEnds_.insert({i, static_cast<int>(arm), g.id});
     return std::nullopt;
   }
 
@@ -471,6 +486,11 @@ class Search {
   std::vector<sim::DataPtr> workerData_;
   std::array<ArmQ, 2> rest_{}, tucked_{};
   std::string lastFailure_, lastPhase_;
+  // (path step, arm, grasp id) from which continuing was searched in full and failed. The rest
+  // of the search depends on these almost alone (the released arm is back at rest), so a dead
+  // end is not searched again from another branch: without this, backtracking re-explores the
+  // same failing subtrees and CenterHook replans ran into their time limit.
+  std::set<std::tuple<int, int, int>> deadEnds_;
 };
 
 }  // namespace
