@@ -132,7 +132,7 @@ int runRender(const RenderArgs& a) {
               1e3 * sink.renderSeconds() / std::max(1, sink.frames()),
               1e3 * sink.pngSeconds() / std::max(1, sink.frames()),
               1e3 * sink.encodeSeconds() / std::max(1, sink.frames()), total > 0 ? sink.frames() / total : 0.0);
-  return 0;
+  return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
 }
 
 }  // namespace

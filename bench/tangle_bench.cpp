@@ -572,6 +572,21 @@ std::string markdownTable(const std::vector<Run>& runs, const Options& o, bool e
       t << "- " << r->problemName << " " << r->strategy << " seed " << r->seed << ": " << r->failedPhase << ": "
         << oneLine(r->failure) << " (" << secs(r->tTotal) << " s)\n";
   }
+  // Is the time limit honoured? The slowest run of all against its limit (report.json time).
+  const Run* slowest = nullptr;
+  double worst = -1;
+  for (const Run& r : runs) {
+    const double limit = o.timeLimit > 0 ? o.timeLimit : r.scenarioTimeLimit;
+    if (r.report && r.tTotal / limit > worst) {
+      worst = r.tTotal / limit;
+      slowest = &r;
+    }
+  }
+  if (slowest)
+    t << "\nTime limit: the slowest run (" << slowest->problemName << " " << slowest->strategy << " seed "
+      << slowest->seed << ", " << (slowest->success ? "solved" : "failed") << ") returned after "
+      << secs(slowest->tTotal) << " s, " << fmt("%.1f", 100.0 * worst) << " % of its limit of "
+      << secs(o.timeLimit > 0 ? o.timeLimit : slowest->scenarioTimeLimit) << " s.\n";
   if (executed) {
     bool any = false;
     for (const Run& r : runs)
