@@ -85,6 +85,8 @@ json runTrial(const tangle::sim::Plan& plan, const std::string& sceneXml, const 
   json out = {{"kind", tr.kind},
               {"seed", tr.seed},
               {"fraction", ds.fraction},
+              {"offset_m", {ds.offset.x(), ds.offset.y(), ds.offset.z()}},
+              {"slip_m", ds.slip},
               {"passed", r.passed},
               {"reasons", r.reasons},
               {"disturbances", j["disturbances"]},

@@ -143,11 +143,6 @@ class Search {
         return std::nullopt;
       }
       state = t.frames.back().state;
-    } else {
-      // The free arm's fingers go from where physics left them (e.g. half open in a release) to
-      // open, in steps: every later motion assumes a free hand is open.
-      const Side o = other(arm);
-      fingers(t, state, o, w_.robot().fingers(state, o), Robot::kFingerOpen, holderOf(arm), "ring");
     }
     // The holder keeps the ring where it really is in the hand: its actual tool-to-ring transform.
     Grasp actual = w_.grasps()[static_cast<size_t>(gid)];
@@ -381,18 +376,20 @@ class Search {
     auto line = backOff(s, open);
     if (line.empty()) return fail("every approach line to the grasp is blocked or out of reach", "handoff");
     std::reverse(line.begin(), line.end());
+    // A free hand is open, except after a replan that caught it half open (mid-release, maybe
+    // close to the card): then it moves as it is and opens at the pre-grasp, clear of the card.
+    const double f0 = w_.robot().fingers(from, s);
+    const bool openAtStart = std::abs(f0 - Robot::kFingerOpen) < 1e-6;
     std::vector<double> moving = from;
-    w_.robot().setFingers(moving, s, Robot::kFingerOpen);
-    const auto t0 = Clock::now();
+    if (openAtStart) w_.robot().setFingers(moving, s, Robot::kFingerOpen);
     ++st_.armPlanningCalls;
     const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, o_.seed);
     st_.tArmPlanning += p.planSeconds;
     st_.tSimplify += p.simplifySeconds;
-    (void)t0;
     if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, "handoff");
-    // Fingers open first (from wherever they were), then move, approach, close.
-    fingers(t, moving, s, w_.robot().fingers(from, s), Robot::kFingerOpen, holder, "approach");
+    if (openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
     for (const ArmQ& q : p.path) push(t, moving, s, q, holder, "approach");
+    if (!openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
     for (const ArmQ& q : line) push(t, moving, s, q, holder, "approach");
     const int closedHolder = holder == kNone ? holderOf(s) : kBoth;
     fingers(t, moving, s, Robot::kFingerOpen, g.closedFinger, holder, "grasp");
@@ -403,9 +400,8 @@ class Search {
 
   // Ring held by `holder` at the switch; candidate c's arm takes it; the holder lets go and retreats.
   bool handoff(Track& t, Side holder, const Candidate& c, const std::vector<double>& atK) {
-    std::vector<double> start = atK;  // the candidate arm is still at its rest pose here
-    w_.robot().setFingers(start, c.arm, Robot::kFingerOpen);
-    if (!approach(t, c.arm, *c.grasp, start, c.state, holderOf(holder))) return false;
+    // The candidate arm is still where it was (at rest, open, except right after a replan).
+    if (!approach(t, c.arm, *c.grasp, atK, c.state, holderOf(holder))) return false;
     std::vector<double> both = t.frames.back().state;
     // The old holder opens, backs off along its tool axis and goes to its rest pose.
     t.marks.push_back({t.frames.size(), false, holder, -1});  // the first opening frame
