@@ -14,10 +14,12 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 
 # Excluded: the planning suites that run `tangle solve` / replanning against fixed time limits
-# (30 s per solve, 15 s per replan). ASan + UBSan slow the planner 2-3x, so these fail on
+# (30 s per solve and per replan). ASan + UBSan slow the planner 2-3x, so these fail on
 # "time limit reached", not on any sanitizer report (checked: none in them), and they take
 # minutes. Their code paths stay covered sanitized by Solve.*, RingPlanner.*, Disturbance.* and
 # the executor tests, and they run unsanitized in scripts/test.sh. The regression and bench
 # suites (test_regression, test_bench) carry labels of their own, so -L unit leaves them out.
-EXCLUDE='^AllProblems/SolveProblem\.|^AllProblems/RingSlip\.|^CardShift\.'
+# Solve.TimeLimitStopsLevelTwo measures the time-limit overshoot, which means nothing at 2-3x
+# slower code.
+EXCLUDE='^AllProblems/SolveProblem\.|^AllProblems/RingSlip\.|^CardShift\.|^Solve\.TimeLimitStopsLevelTwo$'
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 900 -L unit -E "$EXCLUDE"

@@ -2,6 +2,7 @@
 // the test-side validator (tests/plan_validator.hpp), which shares no code with the planner.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -94,5 +95,21 @@ TEST(Solve, ReportSaysWhichPhaseFailed) {
   EXPECT_FALSE(rep["success"].get<bool>());
   EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
   EXPECT_LT(rep["time"]["total"].get<double>(), 0.05 * 1.1 + 0.5);
+  fs::remove_all(out);
+}
+
+TEST(Solve, TimeLimitStopsLevelTwo) {
+  const fs::path out = tmpDir("limit");
+  // CenterHook's level 2 (nine hand-offs) takes several seconds; a 1 s limit ends it mid-search.
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = solve("centerhook", 1, out, "--time-limit 1");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(rc, 1);
+  nlohmann::json rep = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_FALSE(rep["success"].get<bool>());
+  EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
+  // T + 10 %, plus a generous margin for a loaded machine; the process adds start-up and writing.
+  EXPECT_LT(rep["time"]["total"].get<double>(), 1.1 + 0.5) << rep.dump();
+  EXPECT_LT(wall, 1.1 + 3.0);
   fs::remove_all(out);
 }
