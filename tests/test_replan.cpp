@@ -65,7 +65,8 @@ void expectRecovered(const RunOutcome& r, const std::string& what) {
   EXPECT_LE(r.exec["final_ring"]["angle_error_rad"].get<double>(), 0.05) << what;
   ASSERT_GE(r.exec["replans"].size(), 1u) << what << "\n" << r.log;
   EXPECT_TRUE(r.exec["replans"][0]["success"].get<bool>()) << what << "\n" << r.log;
-  EXPECT_EQ(r.exec["disturbances"].size(), 1u) << what;
+  ASSERT_EQ(r.exec["disturbances"].size(), 1u) << what;
+  EXPECT_GT(r.exec["disturbances"][0]["applied_m"].get<double>(), 0.005) << what << ": the push hardly moved anything";
 }
 
 struct Case {
@@ -76,7 +77,9 @@ class RingSlip : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
 
-// A 1 cm slip of the ring through the hand at 40 % of the motion: replanned, still at the goal.
+// A 1 cm slip of the ring through the hand mid-run: replanned, still at the goal. (Times and
+// senses where the card does not block the slip: ChangeHole's ring, threaded through a hole at
+// 40 %, cannot turn that way.)
 TEST_P(RingSlip, RecoversAndReachesTheGoal) {
   const Case c = GetParam();
   const fs::path out = tmpDir(c.problem);
@@ -91,7 +94,7 @@ TEST_P(RingSlip, RecoversAndReachesTheGoal) {
 INSTANTIATE_TEST_SUITE_P(AllProblems, RingSlip,
                          ::testing::Values(Case{"takeout", "frac=0.4,target=ring,slip=0.01"},
                                            Case{"flipreinsert", "frac=0.4,target=ring,slip=0.01"},
-                                           Case{"changehole", "frac=0.4,target=ring,slip=0.01"},
+                                           Case{"changehole", "frac=0.6,target=ring,slip=-0.01"},
                                            Case{"centerhook", "frac=0.4,target=ring,slip=0.01"}),
                          [](const auto& info) { return info.param.problem; });
 
