@@ -94,17 +94,16 @@ class ArmMotionValidator : public ob::MotionValidator {
 
 }  // namespace
 
-ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
-                      const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) {
-  ArmPlan out;
-  const auto t0 = Clock::now();
+namespace {
+
+// The arm's joint space around `start` (continuous joints in a window of +-pi around their
+// start value) with the scene of `state` for validity.
+ob::SpaceInformationPtr armSpace(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start) {
   const ArmInfo& arm = w.robot().arm(side);
-  ArmQ goal = goalIn;
   auto space = std::make_shared<ob::RealVectorStateSpace>(7);
   ob::RealVectorBounds bounds(7);
   for (int i = 0; i < 7; ++i) {
     if (arm.continuous[i]) {
-      goal[i] = start[i] + std::remainder(goal[i] - start[i], 2 * M_PI);
       bounds.setLow(i, start[i] - M_PI);
       bounds.setHigh(i, start[i] + M_PI);
     } else {
@@ -114,13 +113,41 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
   }
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&w, &state, side](const ob::State* s) {
+  si->setStateValidityChecker([&w, state, side](const ob::State* s) {
     std::vector<double> q = state;
     w.robot().setArm(q, side, toArm(s));
     return w.checkTransit(q, side).valid;
   });
   si->setMotionValidator(std::make_shared<ArmMotionValidator>(si));
   si->setup();
+  return si;
+}
+
+// Waypoints -> the densified path (consecutive configurations within kTransitSweepStep of sweep
+// and kMaxFollowJointStep per joint).
+std::vector<ArmQ> densify(const std::vector<ArmQ>& way) {
+  std::vector<ArmQ> out{way.front()};
+  for (size_t i = 0; i + 1 < way.size(); ++i) {
+    const int n = std::max(motionSteps(way[i], way[i + 1], kTransitSweepStep),
+                           static_cast<int>(std::ceil(maxStep(way[i], way[i + 1]) / kMaxFollowJointStep)));
+    for (int k = 1; k <= n; ++k) out.push_back(lerp(way[i], way[i + 1], static_cast<double>(k) / n));
+  }
+  return out;
+}
+
+}  // namespace
+
+ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+                      const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed,
+                      bool simplify) {
+  ArmPlan out;
+  const auto t0 = Clock::now();
+  const ArmInfo& arm = w.robot().arm(side);
+  ArmQ goal = goalIn;
+  for (int i = 0; i < 7; ++i)
+    if (arm.continuous[i]) goal[i] = start[i] + std::remainder(goal[i] - start[i], 2 * M_PI);
+  const ob::SpaceInformationPtr si = armSpace(w, side, state, start);
+  const auto space = si->getStateSpace();
   ob::ScopedState<> a(space), b(space);
   fromArm(start, a.get());
   fromArm(goal, b.get());
@@ -152,22 +179,46 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
       return out;
     }
     out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const auto t1 = Clock::now();
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    og::PathSimplifier simplifier(si);
-    simplifier.reduceVertices(*path);
-    simplifier.shortcutPath(*path);
+    if (simplify) {
+      const auto t1 = Clock::now();
+      og::PathSimplifier simplifier(si);
+      simplifier.reduceVertices(*path);
+      simplifier.shortcutPath(*path);
+      out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+    }
     for (size_t i = 0; i < path->getStateCount(); ++i) way.push_back(toArm(path->getState(i)));
-    out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
   }
-  out.path.push_back(way.front());
-  for (size_t i = 0; i + 1 < way.size(); ++i) {
-    const int n = std::max(motionSteps(way[i], way[i + 1], kTransitSweepStep),
-                           static_cast<int>(std::ceil(maxStep(way[i], way[i + 1]) / kMaxFollowJointStep)));
-    for (int k = 1; k <= n; ++k) out.path.push_back(lerp(way[i], way[i + 1], static_cast<double>(k) / n));
-  }
+  out.waypoints = way;
+  out.path = densify(way);
   out.ok = true;
   if (out.planSeconds == 0) out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
+                          const std::vector<ArmQ>& waypoints) {
+  ArmPlan out;
+  out.ok = true;
+  out.waypoints = waypoints;
+  if (waypoints.size() > 2) {
+    const auto t1 = Clock::now();
+    const ob::SpaceInformationPtr si = armSpace(w, side, state, waypoints.front());
+    og::PathGeometric path(si);
+    ob::State* tmp = si->allocState();
+    for (const ArmQ& q : waypoints) {
+      fromArm(q, tmp);
+      path.append(tmp);
+    }
+    si->freeState(tmp);
+    og::PathSimplifier simplifier(si);
+    simplifier.reduceVertices(path);
+    simplifier.shortcutPath(path);
+    out.waypoints.clear();
+    for (size_t i = 0; i < path.getStateCount(); ++i) out.waypoints.push_back(toArm(path.getState(i)));
+    out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  }
+  out.path = densify(out.waypoints);
   return out;
 }
 

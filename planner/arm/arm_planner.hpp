@@ -26,15 +26,24 @@ inline constexpr double kFineSweepStep = 2 * kFollowClearance;
 struct ArmPlan {
   bool ok = false;
   std::string why;
-  std::vector<ArmQ> path;  // densified: consecutive configurations within kTransitSweepStep and 0.02 rad
+  std::vector<ArmQ> path;       // densified: consecutive configurations within kTransitSweepStep and 0.02 rad
+  std::vector<ArmQ> waypoints;  // what `path` interpolates (start, planner vertices, goal)
   double planSeconds = 0, simplifySeconds = 0;
 };
 
 // Plans `side` from `start` to `goal` with everything else as in `state`. Continuous joints
 // live in a window of +-pi around their start value (every angle has one representative there),
 // so the output is already unwrapped. `seed` makes the run reproducible.
+// With `simplify` false the path is RRTConnect's own (for a search that may discard it;
+// simplifyArmMotion later shortens the motions that are kept).
 ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
-                      const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed);
+                      const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed,
+                      bool simplify = true);
+
+// OMPL's reduceVertices + shortcutPath on a planned motion's waypoints, in the scene of
+// `state` (as planArmMotion saw it); the result is densified like planArmMotion's.
+ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
+                          const std::vector<ArmQ>& waypoints);
 
 // Straight line of the tool from its pose at `state` along `dirInTool` (unit, in the tool's own
 // frame; x is the approach axis): IK every 1 mm, states checked at 0.5 mm clearance for the

@@ -70,9 +70,22 @@ struct Mark {
   int graspId;
 };
 
+// A free arm motion inside a track: frames [first, first + count) interpolate `waypoints`
+// for arm `side`, everything else as in `base`. Kept so that only the motions of the final
+// track are simplified (the search discards many).
+struct Motion {
+  size_t first, count;
+  Side side;
+  std::vector<ArmQ> waypoints;
+  std::vector<double> base;
+  int holder;
+  const char* phase;
+};
+
 struct Track {
   std::vector<Frame> frames;
   std::vector<Mark> marks;
+  std::vector<Motion> motions;
   int switches = 0;
 };
 
@@ -109,14 +122,20 @@ class Search {
       phase = "first_grasp";
       return std::nullopt;
     }
-    return firstGrasp(state, failure, phase);
+    auto track = firstGrasp(state, failure, phase);
+    if (track) simplifyMotions(*track);
+    return track;
   }
 
   // Replanning: the track from `st` (the ring at path[0]) to the goal, or nullopt.
   std::optional<Track> resume(const ResumeState& st, std::string& failure, std::string& phase) {
     std::vector<double> state = st.qpos;
     w_.setRing(state, path_.front());
-    if (st.holder == "none") return firstGrasp(state, failure, phase);
+    if (st.holder == "none") {
+      auto track = firstGrasp(state, failure, phase);
+      if (track) simplifyMotions(*track);
+      return track;
+    }
     const bool both = st.holder == "both";
     const Side arm = (both ? st.primary : st.holder) == "left" ? Side::Left : Side::Right;
     const int gid = st.grasp[static_cast<int>(arm)];
@@ -169,8 +188,10 @@ class Search {
     if (!rest.frames.empty()) {
       rest.frames.erase(rest.frames.begin());
       for (Mark& m : rest.marks) m.frame = m.frame > 0 ? m.frame - 1 : 0;
+      for (Motion& mo : rest.motions) mo.first = mo.first > 0 ? mo.first - 1 : 0;
     }
     append(t, rest);
+    simplifyMotions(t);
     return t;
   }
 
@@ -227,6 +248,10 @@ class Search {
     for (Mark m : b.marks) {
       m.frame += off;
       a.marks.push_back(m);
+    }
+    for (Motion mo : b.motions) {
+      mo.first += off;
+      a.motions.push_back(std::move(mo));
     }
     a.switches += b.switches;
   }
@@ -383,11 +408,12 @@ class Search {
     std::vector<double> moving = from;
     if (openAtStart) w_.robot().setFingers(moving, s, Robot::kFingerOpen);
     ++st_.armPlanningCalls;
-    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, o_.seed);
+    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, o_.seed, false);
     st_.tArmPlanning += p.planSeconds;
     st_.tSimplify += p.simplifySeconds;
     if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, "handoff");
     if (openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
+    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, moving, holder, "approach"});
     for (const ArmQ& q : p.path) push(t, moving, s, q, holder, "approach");
     if (!openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
     for (const ArmQ& q : line) push(t, moving, s, q, holder, "approach");
@@ -424,11 +450,13 @@ class Search {
     if (back.empty()) return fail("every back-off line from the grasp is blocked", "retreat");
     for (const ArmQ& q : back) push(t, state, s, q, holder, "retreat");
     ++st_.armPlanningCalls;
-    const ArmPlan p = planArmMotion(w_, s, state, back.back(), rest(s), ptc_, o_.seed);
+    const ArmPlan p = planArmMotion(w_, s, state, back.back(), rest(s), ptc_, o_.seed, false);
     st_.tArmPlanning += p.planSeconds;
     st_.tSimplify += p.simplifySeconds;
     if (!p.ok) return fail("arm planning to the rest pose failed: " + p.why, "retreat");
-    for (const ArmQ& q : p.path) push(t, state, s, q, holder, holder == kNone ? "rest" : "retreat");
+    const char* phase = holder == kNone ? "rest" : "retreat";
+    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, state, holder, phase});
+    for (const ArmQ& q : p.path) push(t, state, s, q, holder, phase);
     return true;
   }
 
@@ -464,6 +492,31 @@ class Search {
   void push(Track& t, std::vector<double>& state, Side s, const ArmQ& q, int holder, const char* phase) {
     w_.robot().setArm(state, s, q);
     t.frames.push_back({state, holder, phase});
+  }
+
+  // Shortens the free arm motions of the final track (OMPL reduceVertices + shortcutPath in the
+  // scene each was planned in), last first so earlier frame indices stay put. At the deadline
+  // the remaining ones keep RRTConnect's path.
+  void simplifyMotions(Track& t) {
+    for (auto it = t.motions.rbegin(); it != t.motions.rend() && !ptc_; ++it) {
+      const Motion& mo = *it;
+      const ArmPlan sp = simplifyArmMotion(w_, mo.side, mo.base, mo.waypoints);
+      st_.tSimplify += sp.simplifySeconds;
+      std::vector<Frame> fresh;
+      fresh.reserve(sp.path.size());
+      for (const ArmQ& q : sp.path) {
+        std::vector<double> st = mo.base;
+        w_.robot().setArm(st, mo.side, q);
+        fresh.push_back({std::move(st), mo.holder, mo.phase});
+      }
+      const auto at = t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first);
+      t.frames.erase(at, at + static_cast<std::ptrdiff_t>(mo.count));
+      t.frames.insert(t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first), fresh.begin(), fresh.end());
+      const std::ptrdiff_t delta = static_cast<std::ptrdiff_t>(fresh.size()) - static_cast<std::ptrdiff_t>(mo.count);
+      for (Mark& m : t.marks)
+        if (m.frame >= mo.first + mo.count) m.frame = static_cast<size_t>(static_cast<std::ptrdiff_t>(m.frame) + delta);
+    }
+    t.motions.clear();
   }
 
   bool fail(std::string why, const char* phase) {
