@@ -87,13 +87,38 @@ void weldAt(mjModel* m, int eq, const Pose& p1, const Pose& p2) {
 
 Pose bodyPose(const mjData* d, int b) { return Pose::fromMujoco(d->xpos + 3 * b, d->xquat + 4 * b); }
 
-// The first fraction of a straight move (0..1, in steps of at most `step` of the whole) at
-// which `blocked` holds, minus one step: where a push stops; 1 if nothing blocks it.
-double freeFraction(double length, double step, const std::function<bool(double)>& blocked) {
-  const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
-  for (int i = 1; i <= n; ++i)
-    if (blocked(static_cast<double>(i) / n)) return static_cast<double>(i - 1) / n;
-  return 1.0;
+// A contact allowance under which only contacts touching a body with counts(body) count.
+ContactAllowance onlyContactsOf(const mjModel* m, const std::function<bool(int)>& counts) {
+  ContactAllowance a(m);
+  std::vector<int> others;
+  for (int b = 0; b < m->nbody; ++b)
+    if (!counts(b)) others.push_back(b);
+  a.allow(others, others);
+  return a;
+}
+
+// How far a straight push of `length` m goes: it moves in steps of at most 0.5 mm and stops
+// one step before the first fraction f at which `check(f)` (the state at f, and its
+// description) finds a contact deeper than at the start; stoppedBy names that contact.
+struct PushStop {
+  double fraction = 1;
+  std::string stoppedBy;
+};
+PushStop pushUntilContact(double length, const std::function<std::pair<CheckResult, std::string>(double)>& check) {
+  constexpr double kStep = 0.0005;
+  const double before = check(0).first.depth;
+  const int n = std::max(1, static_cast<int>(std::ceil(length / kStep)));
+  for (int i = 1; i <= n; ++i) {
+    auto [c, desc] = check(static_cast<double>(i) / n);
+    if (!c.valid && c.depth > before + 1e-5) return {static_cast<double>(i - 1) / n, std::move(desc)};
+  }
+  return {};
+}
+
+// "t=4.500 ring slip 10.0 of 10.0 mm (stopped: ...)"
+std::string describeApplied(const AppliedDisturbance& a) {
+  return "t=" + fmt("%.3f", a.t) + " " + a.target + " " + a.kind + " " + fmt("%.1f", a.applied * 1e3) + " of " +
+         fmt("%.1f", a.asked * 1e3) + " mm" + (a.stoppedBy.empty() ? "" : " (stopped: " + a.stoppedBy + ")");
 }
 
 }  // namespace
@@ -425,70 +450,49 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
           return p;
         };
         // Only the ring's contacts count, and not those with the hand that holds it.
-        ContactAllowance onlyRing(m);
-        std::vector<int> others;
-        for (int b = 0; b < m->nbody; ++b)
-          if (b != puzzle.ringBody) others.push_back(b);
-        onlyRing.allow(others, others);
+        ContactAllowance onlyRing = onlyContactsOf(m, [&](int b) { return b == puzzle.ringBody; });
         if (held) {
           const std::vector<int> handBodies = subtreeBodies(m, palm[a]), ringBody{puzzle.ringBody};
           onlyRing.allow(handBodies, ringBody);
         }
         const CollisionChecker checker(m, CheckerOptions{0.0, o.disturbanceClearance});
-        const CheckResult before = checker.check(q, &onlyRing);
-        CheckResult stop;
-        const double f = freeFraction(ad.asked, 0.0005, [&](double fr) {
+        const PushStop stop = pushUntilContact(ad.asked, [&](double fr) {
           puzzle.setRingPose(q, movedBy(fr));
           const CheckResult c = checker.check(q, &onlyRing);
-          if (c.valid || c.depth <= before.depth + 1e-5) return false;
-          stop = c;
-          return true;
+          return std::make_pair(c, c.valid ? std::string() : checker.describe(c));
         });
-        ad.applied = f * ad.asked;
-        if (f < 1) ad.stoppedBy = checker.describe(stop);
-        const Pose moved = movedBy(f);
+        ad.applied = stop.fraction * ad.asked;
+        ad.stoppedBy = stop.stoppedBy;
+        const Pose moved = movedBy(stop.fraction);
         if (!held) weldAt(m, eqFixture, moved, Pose{});
         else weldAt(m, eqGrasp[a], bodyPose(d, palm[a]), moved);
-        ad.text = "t=" + fmt("%.3f", t) + " ring " + ad.kind + " " + fmt("%.1f", ad.applied * 1e3) + " of " +
-                  fmt("%.1f", ad.asked * 1e3) + " mm" + (ad.stoppedBy.empty() ? "" : " (stopped: " + ad.stoppedBy + ")");
+        ad.text = describeApplied(ad);
         r.disturbancesApplied.push_back(ad);
         continue;  // noticed by the ring deviation check at the next samples
       }
       // The card (static, the stand is its child) moves in the model; the goal moves with it.
       // Only the card's (and stand's) contacts count: the rest was checked by the planner.
-      ContactAllowance notCard(m);
-      std::vector<int> others;
-      for (int b = 0; b < m->nbody; ++b)
-        if (category[static_cast<size_t>(b)] != kCard) others.push_back(b);
-      notCard.allow(others, others);
+      const ContactAllowance notCard =
+          onlyContactsOf(m, [&](int b) { return category[static_cast<size_t>(b)] == kCard; });
       const Pose cardBefore = puzzle.cardPose(m);
       const Eigen::Vector3d cardPos(m->body_pos + 3 * puzzle.cardBody);
       auto placeCard = [&](double f) {
         for (int i = 0; i < 3; ++i) m->body_pos[3 * puzzle.cardBody + i] = cardPos[i] + f * ds.offset[i];
       };
-      // (The checker copies the model, so each trial placement gets a checker of its own.)
-      auto cardCheck = [&](double f) {
-        placeCard(f);
-        const CollisionChecker checker(m, CheckerOptions{0.0, o.disturbanceClearance});
-        const CheckResult c = checker.check(q, &notCard);
-        return std::make_pair(c, c.valid ? std::string() : checker.describe(c));
-      };
-      const CheckResult before = cardCheck(0).first;
-      std::string stopDesc;
-      const double f = freeFraction(ds.offset.norm(), 0.0005, [&](double fr) {
-        const auto [c, desc] = cardCheck(fr);
-        if (c.valid || c.depth <= before.depth + 1e-5) return false;
-        stopDesc = desc;
-        return true;
-      });
-      placeCard(f);
       ad.target = "card";
       ad.kind = "push";
       ad.asked = ds.offset.norm();
-      ad.applied = f * ad.asked;
-      if (f < 1) ad.stoppedBy = stopDesc;
-      ad.text = "t=" + fmt("%.3f", t) + " card push " + fmt("%.1f", ad.applied * 1e3) + " of " +
-                fmt("%.1f", ad.asked * 1e3) + " mm" + (ad.stoppedBy.empty() ? "" : " (stopped: " + ad.stoppedBy + ")");
+      // (The checker copies the model, so each trial placement gets a checker of its own.)
+      const PushStop stop = pushUntilContact(ad.asked, [&](double fr) {
+        placeCard(fr);
+        const CollisionChecker trial(m, CheckerOptions{0.0, o.disturbanceClearance});
+        const CheckResult c = trial.check(q, &notCard);
+        return std::make_pair(c, c.valid ? std::string() : trial.describe(c));
+      });
+      placeCard(stop.fraction);
+      ad.applied = stop.fraction * ad.asked;
+      ad.stoppedBy = stop.stoppedBy;
+      ad.text = describeApplied(ad);
       r.disturbancesApplied.push_back(ad);
       mj_kinematics(m, d);
       const Pose cardNow = puzzle.cardPose(m);
@@ -559,19 +563,17 @@ ExecutionResult execute(const Plan& original, const std::string& sceneXml, const
         plan.goalRing = fresh->goalRing;
         plan.goalSupport = fresh->goalSupport;
         plan.graspSwitches += fresh->graspSwitches;
-        tEnd = plan.duration() + o.settleTime;
-        nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
-        frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
       } else {
         if (rec.failure.empty()) rec.failure = "the replanner returned no plan";
         // The old plan carries on from where it stopped: its rest is delayed by the stop.
         const double delay = t - holdT;
         for (size_t j = seg + 1; j < plan.samples.size(); ++j) plan.samples[j].t += delay;
         for (size_t j = nextEvent; j < plan.events.size(); ++j) plan.events[j].t += delay;
-        tEnd = plan.duration() + o.settleTime;
-        nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
-        frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
       }
+      // Either way the plan's end moved.
+      tEnd = plan.duration() + o.settleTime;
+      nSteps = static_cast<long>(std::ceil(tEnd / dt - 1e-9));
+      frameCount = static_cast<int>(std::floor(tEnd * o.frameRate + 1e-9)) + 1;
       nextSample = seg + 1;
       r.replans.push_back(rec);
     }
