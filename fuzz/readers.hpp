@@ -82,52 +82,52 @@ inline bool finitePose(const sim::Pose& p) {
 }
 
 // Returns true if the input was accepted, false if it was rejected with InputError.
-inline bool runPose(std::string_view data) {
+// Runs `read`: true if it accepted its input, false if it rejected it with InputError (any
+// other exception escapes, which the fuzzer reports).
+template <class Read>
+bool acceptedOrRejected(Read read) {
   try {
-    const sim::Pose p = planner::parsePoseSpec(std::string(data), "fuzz", "pose");
-    require(finitePose(p), "parsePoseSpec returned a non-finite or non-unit pose");
+    read();
     return true;
   } catch (const InputError&) {
     return false;
   }
+}
+
+inline bool runPose(std::string_view data) {
+  return acceptedOrRejected([&] {
+    const sim::Pose p = planner::parsePoseSpec(std::string(data), "fuzz", "pose");
+    require(finitePose(p), "parsePoseSpec returned a non-finite or non-unit pose");
+  });
 }
 
 inline bool runScenario(std::string_view data) {
   const std::string path = Scratch::get().write("fuzz_scenario.yaml", data);
-  try {
+  return acceptedOrRejected([&] {
     const planner::Scenario s = planner::loadScenario(path);
     require(finitePose(s.ringStart) && finitePose(s.ringGoal), "ring start/goal not a finite unit pose");
     require(!s.hasCardPose || finitePose(s.cardPose), "card_pose not a finite unit pose");
     for (const auto& o : s.obstacles) require(finitePose(o.pose), "obstacle pose not a finite unit pose");
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
+  });
 }
 
 inline bool runRoadmap(std::string_view data) {
   const std::string path = Scratch::get().write("fuzz_roadmap.yaml", data);
-  try {
+  return acceptedOrRejected([&] {
     const planner::Roadmap r = planner::Roadmap::load(path);
     for (int v = 0; v < r.vertexCount(); ++v) require(finitePose(r.vertex(v)), "roadmap vertex not finite");
     for (const auto& e : r.edges())
       require(e.a >= 0 && e.b >= 0 && e.a < r.vertexCount() && e.b < r.vertexCount() && e.a != e.b,
               "roadmap edge out of range");
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
+  });
 }
 
 inline bool runPlan(std::string_view data) {
   const std::string path = Scratch::get().write("fuzz_plan.json", data);
-  try {
+  return acceptedOrRejected([&] {
     const sim::Plan p = sim::readPlan(path);
     require(!p.samples.empty(), "accepted a plan without samples");
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
+  });
 }
 
 // Target name (as in fuzz/corpus/<name>/ and fuzz/regressions/<name>/) to reader.
