@@ -122,20 +122,14 @@ class Search {
       phase = "first_grasp";
       return std::nullopt;
     }
-    auto track = firstGrasp(state, failure, phase);
-    if (track) simplifyMotions(*track);
-    return track;
+    return firstGrasp(state, failure, phase);
   }
 
   // Replanning: the track from `st` (the ring at path[0]) to the goal, or nullopt.
   std::optional<Track> resume(const ResumeState& st, std::string& failure, std::string& phase) {
     std::vector<double> state = st.qpos;
     w_.setRing(state, path_.front());
-    if (st.holder == "none") {
-      auto track = firstGrasp(state, failure, phase);
-      if (track) simplifyMotions(*track);
-      return track;
-    }
+    if (st.holder == "none") return firstGrasp(state, failure, phase);
     const bool both = st.holder == "both";
     const Side arm = (both ? st.primary : st.holder) == "left" ? Side::Left : Side::Right;
     const int gid = st.grasp[static_cast<int>(arm)];
@@ -191,8 +185,33 @@ class Search {
       for (Motion& mo : rest.motions) mo.first = mo.first > 0 ? mo.first - 1 : 0;
     }
     append(t, rest);
-    simplifyMotions(t);
     return t;
+  }
+
+
+  // Shortens the free arm motions of the final track (OMPL reduceVertices + shortcutPath in the
+  // scene each was planned in), last first so earlier frame indices stay put. At the deadline
+  // the remaining ones keep RRTConnect's path.
+  void simplifyMotions(Track& t) {
+    for (auto it = t.motions.rbegin(); it != t.motions.rend() && !ptc_; ++it) {
+      const Motion& mo = *it;
+      const ArmPlan sp = simplifyArmMotion(w_, mo.side, mo.base, mo.waypoints);
+      st_.tSimplify += sp.simplifySeconds;
+      std::vector<Frame> fresh;
+      fresh.reserve(sp.path.size());
+      for (const ArmQ& q : sp.path) {
+        std::vector<double> st = mo.base;
+        w_.robot().setArm(st, mo.side, q);
+        fresh.push_back({std::move(st), mo.holder, mo.phase});
+      }
+      const auto at = t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first);
+      t.frames.erase(at, at + static_cast<std::ptrdiff_t>(mo.count));
+      t.frames.insert(t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first), fresh.begin(), fresh.end());
+      const std::ptrdiff_t delta = static_cast<std::ptrdiff_t>(fresh.size()) - static_cast<std::ptrdiff_t>(mo.count);
+      for (Mark& m : t.marks)
+        if (m.frame >= mo.first + mo.count) m.frame = static_cast<size_t>(static_cast<std::ptrdiff_t>(m.frame) + delta);
+    }
+    t.motions.clear();
   }
 
  private:
@@ -494,30 +513,6 @@ class Search {
     t.frames.push_back({state, holder, phase});
   }
 
-  // Shortens the free arm motions of the final track (OMPL reduceVertices + shortcutPath in the
-  // scene each was planned in), last first so earlier frame indices stay put. At the deadline
-  // the remaining ones keep RRTConnect's path.
-  void simplifyMotions(Track& t) {
-    for (auto it = t.motions.rbegin(); it != t.motions.rend() && !ptc_; ++it) {
-      const Motion& mo = *it;
-      const ArmPlan sp = simplifyArmMotion(w_, mo.side, mo.base, mo.waypoints);
-      st_.tSimplify += sp.simplifySeconds;
-      std::vector<Frame> fresh;
-      fresh.reserve(sp.path.size());
-      for (const ArmQ& q : sp.path) {
-        std::vector<double> st = mo.base;
-        w_.robot().setArm(st, mo.side, q);
-        fresh.push_back({std::move(st), mo.holder, mo.phase});
-      }
-      const auto at = t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first);
-      t.frames.erase(at, at + static_cast<std::ptrdiff_t>(mo.count));
-      t.frames.insert(t.frames.begin() + static_cast<std::ptrdiff_t>(mo.first), fresh.begin(), fresh.end());
-      const std::ptrdiff_t delta = static_cast<std::ptrdiff_t>(fresh.size()) - static_cast<std::ptrdiff_t>(mo.count);
-      for (Mark& m : t.marks)
-        if (m.frame >= mo.first + mo.count) m.frame = static_cast<size_t>(static_cast<std::ptrdiff_t>(m.frame) + delta);
-    }
-    t.motions.clear();
-  }
 
   bool fail(std::string why, const char* phase) {
     TANGLE_DEBUG_LOG("    fail (%s): %s\n", phase, why.c_str());
@@ -675,8 +670,9 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   const std::vector<sim::Pose> path = run.worldPath(ring, w);
   Search search(w, path, o, run.ptc, run.res);
   std::string why, phase;
-  const auto track = search.run(why, phase);
+  auto track = search.run(why, phase);
   if (!track) return run.fail(why, phase);
+  search.simplifyMotions(*track);
   return run.succeed(*track, w, nullptr);
 }
 
@@ -695,8 +691,9 @@ SolveResult solveFromState(const Scenario& s, const ResumeState& st, const Solve
   const std::vector<sim::Pose> path = run.worldPath(ring, w);
   Search search(w, path, o, run.ptc, run.res);
   std::string why, phase;
-  const auto track = search.resume(st, why, phase);
+  auto track = search.resume(st, why, phase);
   if (!track) return run.fail(why, phase);
+  search.simplifyMotions(*track);
   return run.succeed(*track, w, st.grasp);
 }
 
