@@ -54,8 +54,9 @@ bool excluded(const mjModel* m, int b1, int b2) {
   return false;
 }
 
-// A contact filter replaces MuJoCo's whole geom-pair filter, so its rules come first: same
-// rigid body (incl. static-static), parent-child unless disabled, <exclude>, contype/conaffinity.
+// A contact filter replaces MuJoCo's whole geom-pair filter, so its rules must all hold: same
+// rigid body (incl. static-static), parent-child unless disabled, contype/conaffinity here, and
+// <exclude>, which obbPrefilter tests last because its linear scan was a quarter of all planning time.
 bool mujocoFilterRejects(const mjModel* m, int g1, int g2) {
   const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
   const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
@@ -64,11 +65,22 @@ bool mujocoFilterRejects(const mjModel* m, int g1, int g2) {
     const int p1 = m->body_weldid[m->body_parentid[w1]], p2 = m->body_weldid[m->body_parentid[w2]];
     if (w1 == p2 || w2 == p1) return true;
   }
-  if (m->nexclude && excluded(m, b1, b2)) return true;
   return !((m->geom_contype[g1] & m->geom_conaffinity[g2]) || (m->geom_contype[g2] & m->geom_conaffinity[g1]));
 }
 
+// The allowance of the check running on this thread. Its pairs would be discarded after the
+// narrow phase anyway, so they are skipped before it: a moving arm's check then computes only the
+// contacts that arm can make, not those of the held ring with the card beside it.
+thread_local const ContactAllowance* checkAllowance = nullptr;
+
+struct AllowanceScope {
+  explicit AllowanceScope(const ContactAllowance* a) : previous(checkAllowance) { checkAllowance = a; }
+  ~AllowanceScope() { checkAllowance = previous; }
+  const ContactAllowance* previous;
+};
+
 int obbPrefilter(const mjModel* m, mjData* d, int g1, int g2) {
+  if (checkAllowance && checkAllowance->allowed(m->geom_bodyid[g1], m->geom_bodyid[g2])) return 1;
   if (mujocoFilterRejects(m, g1, g2)) return 1;
   const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
   const mjtNum* c1 = d->geom_xpos + 3 * g1;
@@ -80,13 +92,14 @@ int obbPrefilter(const mjModel* m, mjData* d, int g1, int g2) {
     if (dx * dx + dy * dy + dz * dz > r * r) return 1;
   }
   double e1[3], e2[3];
-  if (!localExtents(m, g1, e1) || !localExtents(m, g2, e2)) return 0;
-  for (double& x : e1) x += margin;
-  const double t[3] = {c2[0] - c1[0], c2[1] - c1[1], c2[2] - c1[2]};
-  const mjtNum* R1 = d->geom_xmat + 9 * g1;
-  const mjtNum* R2 = d->geom_xmat + 9 * g2;
-  if (separatedOnAxesOf(R1, e1, R2, e2, t) || separatedOnAxesOf(R2, e2, R1, e1, t)) return 1;
-  return 0;
+  if (localExtents(m, g1, e1) && localExtents(m, g2, e2)) {
+    for (double& x : e1) x += margin;
+    const double t[3] = {c2[0] - c1[0], c2[1] - c1[1], c2[2] - c1[2]};
+    const mjtNum* R1 = d->geom_xmat + 9 * g1;
+    const mjtNum* R2 = d->geom_xmat + 9 * g2;
+    if (separatedOnAxesOf(R1, e1, R2, e2, t) || separatedOnAxesOf(R2, e2, R1, e1, t)) return 1;
+  }
+  return m->nexclude && excluded(m, m->geom_bodyid[g1], m->geom_bodyid[g2]) ? 1 : 0;
 }
 
 }  // namespace
@@ -158,7 +171,10 @@ CheckResult CollisionChecker::check(const std::function<void(mjData*)>& setState
   setState(d.get());
   d->warning[mjWARN_CONTACTFULL].number = 0;
   mj_kinematics(model_, d.get());
-  mj_collision(model_, d.get());
+  {
+    AllowanceScope scope(allowance);
+    mj_collision(model_, d.get());
+  }
   if (d->warning[mjWARN_CONTACTFULL].number > 0) {
     release(std::move(d));
     // Dropped contacts would make a colliding state look free: never answer in that case.
