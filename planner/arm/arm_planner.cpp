@@ -9,6 +9,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -59,15 +60,20 @@ ArmQ lerp(const ArmQ& a, const ArmQ& b, double t) {
 class ArmMotionValidator : public ob::MotionValidator {
  public:
   ArmMotionValidator(const ob::SpaceInformationPtr& si) : ob::MotionValidator(si) {}
+  // The same states as the sequential check, visited coarse to fine (the end first, then
+  // halving the gaps): most motions RRTConnect and the shortcutter try collide, and a collision
+  // in the middle is found after a few checks instead of half of them.
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const ArmQ a = toArm(s1), b = toArm(s2);
     const int n = motionSteps(a, b, kTransitSweepStep);
     ob::State* tmp = si_->allocState();
-    bool ok = true;
-    for (int i = 1; i <= n && ok; ++i) {
+    auto validAt = [&](int i) {
       fromArm(lerp(a, b, static_cast<double>(i) / n), tmp);
-      ok = si_->isValid(tmp);
-    }
+      return si_->isValid(tmp);
+    };
+    bool ok = validAt(n);
+    for (int stride = std::bit_ceil(static_cast<unsigned>(n)) / 2; ok && stride >= 1; stride /= 2)
+      for (int i = stride; i < n && ok; i += 2 * stride) ok = validAt(i);
     si_->freeState(tmp);
     ok ? ++valid_ : ++invalid_;
     return ok;
