@@ -7,6 +7,7 @@ add_library(tangle_planner
   object/ring_planner.cpp
   object/ring_problem.cpp
   object/baselines.cpp
+  arm/arm_chain.cpp
   arm/robot.cpp
   grasp/grasp_set.cpp
   grasp/ik.cpp

@@ -243,7 +243,7 @@ std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vecto
     sim::Pose target = from;
     target.p = from.p + from.q * (dir * (i * kStep));
     mju_copy(d->qpos, state.data(), m->nq);
-    if (!solveIk(m, d, arm, target, o).converged) return {};
+    if (!solveIk(d, arm, target, o).converged) return {};
     ArmQ q{};
     for (int k = 0; k < 7; ++k) q[k] = d->qpos[arm.qposAdr[k]];
     if (maxStep(q, out.back()) > kMaxFollowJointStep) return {};

@@ -31,6 +31,7 @@ Robot::Robot(const mjModel* m, const std::string& where) : m_(m) {
     for (int i = 0; i < 4; ++i)
       a.fingerQposAdr[i] = m->jnt_qposadr[sim::requireId(m, mjOBJ_JOINT, p + kFingerJoints[i], where)];
     a.toolSite = sim::requireId(m, mjOBJ_SITE, p + "gripper_tool_frame", where);
+    a.chain = ArmChain(m, a.toolSite, a.qposAdr, where);
     a.palmBody = sim::requireId(m, mjOBJ_BODY, p + "gripper_palm_link", where);
     a.gripperBodies = sim::subtreeBodies(m, a.palmBody);
     a.armBodies = sim::subtreeBodies(m, sim::requireId(m, mjOBJ_BODY, p + "shoulder_pan_link", where));

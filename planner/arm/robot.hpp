@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/arm/arm_chain.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::planner {
@@ -22,6 +23,7 @@ struct ArmInfo {
   std::array<bool, 7> continuous{};
   std::array<int, 4> fingerQposAdr{};  // l_finger, l_finger_tip, r_finger, r_finger_tip
   int toolSite = -1;
+  ArmChain chain;                      // world -> tool site, for IK
   int palmBody = -1;
   std::vector<int> gripperBodies;      // palm subtree: palm, fingers, tips
   std::vector<int> armBodies;          // shoulder_pan subtree

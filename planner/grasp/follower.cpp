@@ -10,7 +10,7 @@ bool graspIk(const ManipWorld& w, mjData* d, Side arm, const Grasp& g, const sim
   mju_copy(d->qpos, state.data(), m->nq);
   IkOptions o;
   o.maxIterations = 200;
-  if (!solveIk(m, d, w.robot().arm(arm), ring * g.ringToTool, o).converged) return false;
+  if (!solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o).converged) return false;
   for (int adr : w.robot().arm(arm).qposAdr) state[adr] = d->qpos[adr];
   return true;
 }
@@ -31,7 +31,7 @@ FollowResult followPath(const ManipWorld& w, mjData* d, Side holder, const Grasp
   o.maxIterations = 20;
   for (int i = from + 1; i <= to; ++i) {
     mju_copy(d->qpos, state.data(), m->nq);
-    const IkResult ik = solveIk(m, d, arm, path[i] * g.ringToTool, o);
+    const IkResult ik = solveIk(d, arm, path[i] * g.ringToTool, o);
     if (!ik.converged) {
       r.stop = "IK did not converge";
       return r;

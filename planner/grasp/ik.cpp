@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <vector>
 
 namespace tangle::planner {
 
@@ -15,15 +14,13 @@ sim::Pose toolPose(const mjData* d, const ArmInfo& arm) {
           Eigen::Quaterniond(R).normalized()};
 }
 
-IkResult solveIk(const mjModel* m, mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o) {
+IkResult solveIk(mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o) {
   IkResult r;
-  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
-  Eigen::Matrix<double, 6, 7> J;
   for (r.iterations = 0;; ++r.iterations) {
-    mj_kinematics(m, d);
-    const sim::Pose now = toolPose(d, arm);
-    const Eigen::Vector3d ep = target.p - now.p;
-    const Eigen::AngleAxisd aa(target.q * now.q.conjugate());  // world-frame rotation error
+    const bool last = r.iterations >= o.maxIterations;
+    const ArmChain::Result k = arm.chain.evaluate(d->qpos, !last);
+    const Eigen::Vector3d ep = target.p - k.tool.p;
+    const Eigen::AngleAxisd aa(target.q * k.tool.q.conjugate());  // world-frame rotation error
     Eigen::Vector3d er = aa.angle() * aa.axis();
     if (aa.angle() > M_PI) er = (aa.angle() - 2 * M_PI) * aa.axis();
     r.positionError = ep.norm();
@@ -32,14 +29,8 @@ IkResult solveIk(const mjModel* m, mjData* d, const ArmInfo& arm, const sim::Pos
       r.converged = true;
       return r;
     }
-    if (r.iterations >= o.maxIterations) return r;
-    mj_comPos(m, d);
-    mj_jacSite(m, d, jacp.data(), jacr.data(), arm.toolSite);
-    for (int i = 0; i < 7; ++i)
-      for (int k = 0; k < 3; ++k) {
-        J(k, i) = jacp[k * m->nv + arm.dofAdr[i]];
-        J(3 + k, i) = jacr[k * m->nv + arm.dofAdr[i]];
-      }
+    if (last) return r;
+    const Eigen::Matrix<double, 6, 7>& J = k.jacobian;
     Eigen::Matrix<double, 6, 1> e;
     e << ep, er;
     const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + o.damping * o.damping * Eigen::Matrix<double, 6, 6>::Identity();

@@ -1,5 +1,5 @@
 #pragma once
-// Damped-least-squares inverse kinematics on MuJoCo's site Jacobian, for one 7-dof arm.
+// Damped-least-squares inverse kinematics for one 7-dof arm, on its chain from the compiled model.
 #include <mujoco/mujoco.h>
 
 #include "planner/arm/robot.hpp"
@@ -22,9 +22,10 @@ struct IkResult {
 };
 
 // Moves only `arm`'s joints in d->qpos (from their current values: the seed) so the tool site
-// reaches `target` (world). Limited joints are clamped to their range. d's kinematics are left
-// up to date for the final qpos.
-IkResult solveIk(const mjModel* m, mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o = {});
+// reaches `target` (world). Limited joints are clamped to their range. Poses and Jacobians come
+// from the arm's ArmChain (equal to MuJoCo's to round-off), not from d: d's kinematics are
+// not updated, only d->qpos.
+IkResult solveIk(mjData* d, const ArmInfo& arm, const sim::Pose& target, const IkOptions& o = {});
 
 // The tool site's world pose in d (kinematics must be current).
 sim::Pose toolPose(const mjData* d, const ArmInfo& arm);

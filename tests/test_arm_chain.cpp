@@ -1,0 +1,107 @@
+// The IK's arm chain (planner/arm/arm_chain) must give MuJoCo's own tool-site poses and
+// Jacobians in the full scene, for random arm, torso and finger values.
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <random>
+#include <vector>
+
+#include "planner/arm/robot.hpp"
+#include "planner/grasp/ik.hpp"
+#include "sim/world.hpp"
+
+using namespace tangle;
+
+namespace {
+
+class ArmChainTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim::installMujocoHandlers();
+    model_ = sim::loadModel(sim::sourcePath("models/scene.xml"));
+    data_ = sim::makeData(model_.get());
+    robot_ = std::make_unique<planner::Robot>(model_.get(), "models/scene.xml");
+  }
+  // Random joint values for every hinge and slide joint of the model, within its range when it
+  // has one (so the torso and fingers move too), the rest as qpos0.
+  void randomQpos(std::mt19937& rng) {
+    const mjModel* m = model_.get();
+    mju_copy(data_->qpos, m->qpos0, m->nq);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;
+      const double lo = m->jnt_limited[j] ? m->jnt_range[2 * j] : -M_PI;
+      const double hi = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] : M_PI;
+      data_->qpos[m->jnt_qposadr[j]] = lo + (hi - lo) * u(rng);
+    }
+  }
+  sim::ModelPtr model_;
+  sim::DataPtr data_;
+  std::unique_ptr<planner::Robot> robot_;
+};
+
+TEST_F(ArmChainTest, PoseAndJacobianEqualMujocos) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  std::mt19937 rng(5);
+  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
+  double worstP = 0, worstR = 0, worstJ = 0;
+  for (int i = 0; i < 300; ++i) {
+    randomQpos(rng);
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+      const planner::ArmInfo& arm = robot_->arm(s);
+      const auto k = arm.chain.evaluate(d->qpos, true);
+      const sim::Pose truth = planner::toolPose(d, arm);
+      worstP = std::max(worstP, (k.tool.p - truth.p).norm());
+      worstR = std::max(worstR, k.tool.q.angularDistance(truth.q));
+      mj_jacSite(m, d, jacp.data(), jacr.data(), arm.toolSite);
+      for (int c = 0; c < 7; ++c)
+        for (int r = 0; r < 3; ++r) {
+          worstJ = std::max(worstJ, std::abs(k.jacobian(r, c) - jacp[r * m->nv + arm.dofAdr[c]]));
+          worstJ = std::max(worstJ, std::abs(k.jacobian(3 + r, c) - jacr[r * m->nv + arm.dofAdr[c]]));
+        }
+    }
+  }
+  EXPECT_LT(worstP, 1e-9);
+  EXPECT_LT(worstR, 1e-9);
+  EXPECT_LT(worstJ, 1e-9);
+}
+
+// The IK converges (in MuJoCo's own terms) to reachable poses: targets are the tool poses of
+// random configurations, seeds are the arm's "side" keyframe.
+TEST_F(ArmChainTest, IkReachesPosesMujocoConfirms) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  std::mt19937 rng(9);
+  int converged = 0, tried = 0;
+  for (int i = 0; i < 100; ++i) {
+    randomQpos(rng);
+    mj_kinematics(m, d);
+    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+      const planner::ArmInfo& arm = robot_->arm(s);
+      const sim::Pose target = planner::toolPose(d, arm);
+      std::vector<double> q(d->qpos, d->qpos + m->nq);
+      robot_->setArm(q, s, robot_->keyArm("side", s));
+      mju_copy(d->qpos, q.data(), m->nq);
+      planner::IkOptions o;
+      o.maxIterations = 300;
+      ++tried;
+      if (!planner::solveIk(d, arm, target, o).converged) continue;
+      mj_kinematics(m, d);
+      const sim::Pose reached = planner::toolPose(d, arm);
+      EXPECT_LE((reached.p - target.p).norm(), o.positionTolerance + 1e-9);
+      EXPECT_LE(reached.q.angularDistance(target.q), o.rotationTolerance + 1e-9);
+      for (int k = 0; k < 7; ++k) {
+        EXPECT_GE(d->qpos[arm.qposAdr[k]], arm.lower[k]);
+        EXPECT_LE(d->qpos[arm.qposAdr[k]], arm.upper[k]);
+      }
+      ++converged;
+    }
+  }
+  // Far targets from one seed do not all converge (local method, joint limits); most must.
+  EXPECT_GT(converged, tried / 2) << converged << " of " << tried;
+}
+
+}  // namespace
