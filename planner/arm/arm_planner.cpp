@@ -98,13 +98,33 @@ class ArmMotionValidator : public ob::MotionValidator {
   }
 };
 
+// Each arm plan and each simplification draws from its own stream, seeded by the caller, so
+// it depends on its seed alone, not on how many OMPL generators the process made before it
+// (which threads and call order would change).
+std::uint32_t fold(std::uint64_t seed) { return static_cast<std::uint32_t>(seed ^ (seed >> 32)); }
+
+class SeededArmSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededArmSampler(const ob::StateSpace* space, std::uint64_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(fold(seed));
+  }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint64_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(fold(seed));
+  }
+};
+
 }  // namespace
 
 namespace {
 
 // The arm's joint space around `start` (continuous joints in a window of +-pi around their
 // start value) with the scene of `state` for validity.
-ob::SpaceInformationPtr armSpace(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start) {
+ob::SpaceInformationPtr armSpace(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+                                 std::uint64_t seed) {
   const ArmInfo& arm = w.robot().arm(side);
   auto space = std::make_shared<ob::RealVectorStateSpace>(7);
   ob::RealVectorBounds bounds(7);
@@ -118,6 +138,8 @@ ob::SpaceInformationPtr armSpace(const ManipWorld& w, Side side, const std::vect
     }
   }
   space->setBounds(bounds);
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* sp) { return std::make_shared<SeededArmSampler>(sp, seed); });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&w, state, side](const ob::State* s) {
     std::vector<double> q = state;
@@ -152,7 +174,7 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
   ArmQ goal = goalIn;
   for (int i = 0; i < 7; ++i)
     if (arm.continuous[i]) goal[i] = start[i] + std::remainder(goal[i] - start[i], 2 * M_PI);
-  const ob::SpaceInformationPtr si = armSpace(w, side, state, start);
+  const ob::SpaceInformationPtr si = armSpace(w, side, state, start, seed);
   const auto space = si->getStateSpace();
   ob::ScopedState<> a(space), b(space);
   fromArm(start, a.get());
@@ -175,9 +197,6 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
     planner->setRange(0.5);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    // OMPL's RNG is seeded once per process (ompl::RNG::setSeed); this sampler's stream comes
-    // from there, so a run is reproducible given the process seed and call order.
-    (void)seed;
     const auto status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       out.why = ptc ? "time limit reached while planning the arm" : "RRTConnect found no arm path";
@@ -188,7 +207,7 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     if (simplify) {
       const auto t1 = Clock::now();
-      og::PathSimplifier simplifier(si);
+      SeededSimplifier simplifier(si, seed);
       simplifier.reduceVertices(*path);
       simplifier.shortcutPath(*path);
       out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
@@ -203,13 +222,13 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
 }
 
 ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
-                          const std::vector<ArmQ>& waypoints) {
+                          const std::vector<ArmQ>& waypoints, std::uint64_t seed) {
   ArmPlan out;
   out.ok = true;
   out.waypoints = waypoints;
   if (waypoints.size() > 2) {
     const auto t1 = Clock::now();
-    const ob::SpaceInformationPtr si = armSpace(w, side, state, waypoints.front());
+    const ob::SpaceInformationPtr si = armSpace(w, side, state, waypoints.front(), seed);
     og::PathGeometric path(si);
     ob::State* tmp = si->allocState();
     for (const ArmQ& q : waypoints) {
@@ -217,7 +236,7 @@ ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<doub
       path.append(tmp);
     }
     si->freeState(tmp);
-    og::PathSimplifier simplifier(si);
+    SeededSimplifier simplifier(si, seed);
     simplifier.reduceVertices(path);
     simplifier.shortcutPath(path);
     out.waypoints.clear();

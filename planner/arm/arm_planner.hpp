@@ -33,7 +33,8 @@ struct ArmPlan {
 
 // Plans `side` from `start` to `goal` with everything else as in `state`. Continuous joints
 // live in a window of +-pi around their start value (every angle has one representative there),
-// so the output is already unwrapped. `seed` makes the run reproducible.
+// so the output is already unwrapped. `seed` seeds this plan's own random stream (and its
+// simplification's): the result depends on it and the scene alone.
 // With `simplify` false the path is RRTConnect's own (for a search that may discard it;
 // simplifyArmMotion later shortens the motions that are kept).
 ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
@@ -41,9 +42,10 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
                       bool simplify = true);
 
 // OMPL's reduceVertices + shortcutPath on a planned motion's waypoints, in the scene of
-// `state` (as planArmMotion saw it); the result is densified like planArmMotion's.
+// `state` (as planArmMotion saw it), drawing from `seed`'s stream; the result is densified
+// like planArmMotion's. Safe to run for several motions at once.
 ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
-                          const std::vector<ArmQ>& waypoints);
+                          const std::vector<ArmQ>& waypoints, std::uint64_t seed);
 
 // Straight line of the tool from its pose at `state` along `dirInTool` (unit, in the tool's own
 // frame; x is the approach axis): IK every 1 mm, states checked at 0.5 mm clearance for the

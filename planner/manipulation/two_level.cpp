@@ -3,6 +3,7 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +81,7 @@ struct Motion {
   std::vector<double> base;
   int holder;
   const char* phase;
+  std::uint64_t seed;  // of its plan, reused for its simplification
 };
 
 struct Track {
@@ -190,13 +192,27 @@ class Search {
 
 
   // Shortens the free arm motions of the final track (OMPL reduceVertices + shortcutPath in the
-  // scene each was planned in), last first so earlier frame indices stay put. At the deadline
-  // the remaining ones keep RRTConnect's path.
+  // scene each was planned in, each from its own seed, so on kWorkers threads at once), then
+  // splices them in last first so earlier frame indices stay put. At the deadline the
+  // remaining ones keep RRTConnect's path.
   void simplifyMotions(Track& t) {
-    for (auto it = t.motions.rbegin(); it != t.motions.rend() && !ptc_; ++it) {
-      const Motion& mo = *it;
-      const ArmPlan sp = simplifyArmMotion(w_, mo.side, mo.base, mo.waypoints);
-      st_.tSimplify += sp.simplifySeconds;
+    const auto t0 = Clock::now();
+    std::vector<std::optional<ArmPlan>> simplified(t.motions.size());
+    auto work = [&](size_t first) {
+      for (size_t j = first; j < t.motions.size() && !ptc_; j += kWorkers) {
+        const Motion& mo = t.motions[j];
+        simplified[j] = simplifyArmMotion(w_, mo.side, mo.base, mo.waypoints, mo.seed);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 1; k < kWorkers; ++k) pool.emplace_back(work, static_cast<size_t>(k));
+    work(0);
+    for (auto& th : pool) th.join();
+    st_.tSimplify += since(t0);
+    for (size_t j = t.motions.size(); j-- > 0;) {
+      if (!simplified[j]) continue;
+      const Motion& mo = t.motions[j];
+      const ArmPlan& sp = *simplified[j];
       std::vector<Frame> fresh;
       fresh.reserve(sp.path.size());
       for (const ArmQ& q : sp.path) {
@@ -414,12 +430,25 @@ class Search {
   // plan to the pre-grasp, approach along the tool axis, close. The ring is held by `holder`.
   bool approach(Track& t, Side s, const Grasp& g, const std::vector<double>& from, const std::vector<double>& graspState,
                 int holder) {
+    const std::vector<ArmQ> line = approachLine(s, graspState);
+    if (line.empty()) return fail(kNoApproachLine, "handoff");
+    return approachAlong(t, s, g, from, line, holder);
+  }
+
+  static constexpr const char* kNoApproachLine = "every approach line to the grasp is blocked or out of reach";
+  static constexpr const char* kNoBackOffLine = "every back-off line from the grasp is blocked";
+
+  // The approach line is a back-off line from the grasp (fingers open), reversed: it ends exactly there.
+  std::vector<ArmQ> approachLine(Side s, const std::vector<double>& graspState) {
     std::vector<double> open = graspState;
     w_.robot().setFingers(open, s, Robot::kFingerOpen);
-    // The approach line is a back-off line from the grasp, reversed: it ends exactly there.
-    auto line = backOff(s, open);
-    if (line.empty()) return fail("every approach line to the grasp is blocked or out of reach", "handoff");
+    std::vector<ArmQ> line = backOff(s, open, d_.get());
     std::reverse(line.begin(), line.end());
+    return line;
+  }
+
+  bool approachAlong(Track& t, Side s, const Grasp& g, const std::vector<double>& from, const std::vector<ArmQ>& line,
+                     int holder) {
     // A free hand is open, except after a replan that caught it half open (mid-release, maybe
     // close to the card): then it moves as it is and opens at the pre-grasp, clear of the card.
     const double f0 = w_.robot().fingers(from, s);
@@ -427,12 +456,12 @@ class Search {
     std::vector<double> moving = from;
     if (openAtStart) w_.robot().setFingers(moving, s, Robot::kFingerOpen);
     ++st_.armPlanningCalls;
-    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, o_.seed, false);
+    const std::uint64_t seed = nextArmSeed();
+    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, seed, false);
     st_.tArmPlanning += p.planSeconds;
-    st_.tSimplify += p.simplifySeconds;
     if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, "handoff");
     if (openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
-    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, moving, holder, "approach"});
+    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, moving, holder, "approach", seed});
     for (const ArmQ& q : p.path) push(t, moving, s, q, holder, "approach");
     if (!openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
     for (const ArmQ& q : line) push(t, moving, s, q, holder, "approach");
@@ -443,40 +472,73 @@ class Search {
     return true;
   }
 
-  // Ring held by `holder` at the switch; candidate c's arm takes it; the holder lets go and retreats.
+  // Ring held by `holder` at the switch; candidate c's arm takes it; the holder lets go and
+  // retreats. Both straight lines are found first (cheap, and the usual reason a candidate
+  // fails); then the two free motions are planned at once, the holder's retreat on the worker
+  // thread: it starts where both grasp and the holder's fingers are open, known in advance.
   bool handoff(Track& t, Side holder, const Candidate& c, const std::vector<double>& atK) {
+    const std::vector<ArmQ> line = approachLine(c.arm, c.state);
+    if (line.empty()) return fail(kNoApproachLine, "handoff");
+    std::vector<double> released = c.state;
+    w_.robot().setFingers(released, holder, Robot::kFingerOpen);
+    const std::vector<ArmQ> back = backOff(holder, released, d_.get());
+    if (back.empty()) return fail(kNoBackOffLine, "retreat");
+    const std::uint64_t retreatSeed = nextArmSeed();
+    std::atomic<bool> cancel{false};
+    const ob::PlannerTerminationCondition retreatPtc([&] { return cancel.load() || ptc_(); });
+    ArmPlan away;
+    std::thread worker([&] { away = planRetreat(holder, released, back, retreatPtc, retreatSeed); });
     // The candidate arm is still where it was (at rest, open, except right after a replan).
-    if (!approach(t, c.arm, *c.grasp, atK, c.state, holderOf(holder))) return false;
-    std::vector<double> both = t.frames.back().state;
+    const bool reached = approachAlong(t, c.arm, *c.grasp, atK, line, holderOf(holder));
+    if (!reached) cancel = true;
+    const auto waitStart = Clock::now();
+    worker.join();
+    st_.tArmPlanning += since(waitStart);  // the part of the retreat's planning the approach did not hide
+    ++st_.armPlanningCalls;
+    if (!reached) return false;
     // The old holder opens, backs off along its tool axis and goes to its rest pose.
     t.marks.push_back({t.frames.size(), false, holder, -1});  // the first opening frame
+    std::vector<double> both = t.frames.back().state;
     fingers(t, both, holder, w_.robot().fingers(both, holder), Robot::kFingerOpen, holderOf(c.arm), "release");
-    std::vector<double> released = t.frames.back().state;
-    return retreat(t, holder, released, holderOf(c.arm));
+    return appendRetreat(t, holder, released, holderOf(c.arm), back, away, retreatSeed);
   }
 
   // A straight tool line away from the grasp: along -approach first, then tilted toward the tube.
-  std::vector<ArmQ> backOff(Side s, const std::vector<double>& state) {
+  std::vector<ArmQ> backOff(Side s, const std::vector<double>& state, mjData* d) const {
     for (const auto& dir : kLineDirections) {
-      auto line = toolLine(w_, d_.get(), s, state, dir, kPreGraspDistance, kLineMaxDistance, false);
+      auto line = toolLine(w_, d, s, state, dir, kPreGraspDistance, kLineMaxDistance, false);
       if (!line.empty()) return line;
     }
     return {};
   }
 
-  bool retreat(Track& t, Side s, std::vector<double> state, int holder) {
-    auto back = backOff(s, state);
-    if (back.empty()) return fail("every back-off line from the grasp is blocked", "retreat");
-    for (const ArmQ& q : back) push(t, state, s, q, holder, "retreat");
-    ++st_.armPlanningCalls;
-    const ArmPlan p = planArmMotion(w_, s, state, back.back(), rest(s), ptc_, o_.seed, false);
-    st_.tArmPlanning += p.planSeconds;
-    st_.tSimplify += p.simplifySeconds;
+  // Arm s, at the end of back-off line `back` from `state`, to its rest pose. Reads only its
+  // arguments and the world, so it may run beside the search.
+  ArmPlan planRetreat(Side s, const std::vector<double>& state, const std::vector<ArmQ>& back,
+                      const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) const {
+    std::vector<double> from = state;
+    w_.robot().setArm(from, s, back.back());
+    return planArmMotion(w_, s, from, back.back(), rest(s), ptc, seed, false);
+  }
+
+  bool appendRetreat(Track& t, Side s, std::vector<double> state, int holder, const std::vector<ArmQ>& back,
+                     const ArmPlan& p, std::uint64_t seed) {
     if (!p.ok) return fail("arm planning to the rest pose failed: " + p.why, "retreat");
+    for (const ArmQ& q : back) push(t, state, s, q, holder, "retreat");
     const char* phase = holder == kNone ? "rest" : "retreat";
-    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, state, holder, phase});
+    t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, state, holder, phase, seed});
     for (const ArmQ& q : p.path) push(t, state, s, q, holder, phase);
     return true;
+  }
+
+  bool retreat(Track& t, Side s, const std::vector<double>& state, int holder) {
+    const std::vector<ArmQ> back = backOff(s, state, d_.get());
+    if (back.empty()) return fail(kNoBackOffLine, "retreat");
+    const std::uint64_t seed = nextArmSeed();
+    ++st_.armPlanningCalls;
+    const ArmPlan p = planRetreat(s, state, back, ptc_, seed);
+    st_.tArmPlanning += p.planSeconds;
+    return appendRetreat(t, s, state, holder, back, p, seed);
   }
 
   bool finalRelease(Track& t, Side s, const Grasp& g) {
@@ -503,7 +565,7 @@ class Search {
   void fingers(Track& t, std::vector<double>& state, Side s, double from, double to, int holder, const char* phase) {
     const int n = fingerSteps(from, to);
     for (int k = 1; k <= n; ++k) {
-      w_.robot().setFingers(state, s, from + (to - from) * k / n);
+      w_.robot().setFingers(state, s, k == n ? to : from + (to - from) * k / n);
       t.frames.push_back({state, holder, phase});
     }
   }
@@ -513,6 +575,15 @@ class Search {
     t.frames.push_back({state, holder, phase});
   }
 
+
+  // The seed of the next arm plan: the solve's seed and the plan's place in the search's
+  // (single-threaded, deterministic) order, mixed (splitmix64) so nearby seeds draw unrelated streams.
+  std::uint64_t nextArmSeed() {
+    std::uint64_t z = o_.seed * 0x9E3779B97F4A7C15ull + ++armPlans_;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
 
   bool fail(std::string why, const char* phase) {
     TANGLE_DEBUG_LOG("    fail (%s): %s\n", phase, why.c_str());
@@ -535,6 +606,7 @@ class Search {
   // end is not searched again from another branch: without this, backtracking re-explores the
   // same failing subtrees and CenterHook replans ran into their time limit.
   std::set<std::tuple<int, int, int>> deadEnds_;
+  std::uint64_t armPlans_ = 0;
 };
 
 }  // namespace
