@@ -1,6 +1,7 @@
 // The OBB contact prefilter must never change what MuJoCo finds: same contacts, same depths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <tuple>
 #include <vector>
@@ -67,4 +68,49 @@ TEST(ContactPrefilter, SameContactsWithAMargin) { compareOnRandomRingPoses("mode
 TEST(ContactPrefilter, IsOnByDefault) {
   installMujocoHandlers();
   EXPECT_TRUE(contactPrefilterEnabled());
+}
+
+// The filter also skips the pairs a check's ContactAllowance allows (and honours <exclude> last).
+// On the full scene with random arm configurations near the card, a check with the filter gives
+// the same answer, depth and offending pair as MuJoCo's unfiltered engine.
+TEST(ContactPrefilter, SameCheckResultsWithAnAllowanceOnTheScene) {
+  installMujocoHandlers();
+  ModelPtr m = loadModel(sourcePath("models/scene.xml"));
+  const Puzzle puzzle = Puzzle::find(m.get(), "models/scene.xml");
+  const CollisionChecker checker(m.get(), CheckerOptions{0.0, 0.003});
+  // "Only the right arm moves": everything but the right arm's subtree may touch itself.
+  const std::vector<int> arm = subtreeBodies(m.get(), mj_name2id(m.get(), mjOBJ_BODY, "r_shoulder_pan_link"));
+  std::vector<int> rest;
+  for (int b = 0; b < m->nbody; ++b)
+    if (std::find(arm.begin(), arm.end(), b) == arm.end()) rest.push_back(b);
+  ContactAllowance allowance(m.get());
+  allowance.allow(rest, rest);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  int colliding = 0;
+  for (int i = 0; i < 1500; ++i) {
+    std::vector<double> q(m->qpos0, m->qpos0 + m->nq);
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j]) continue;
+      const double lo = m->jnt_range[2 * j], hi = m->jnt_range[2 * j + 1];
+      q[m->jnt_qposadr[j]] = lo + (hi - lo) * u(rng);
+    }
+    // The ring held somewhere near the card, often touching it (a contact the allowance skips).
+    puzzle.setRingPose(q, puzzle.cardPose(m.get()) * Pose{Eigen::Vector3d(0.1 * (2 * u(rng) - 1), 0.1 * (2 * u(rng) - 1), 0.02 * (2 * u(rng) - 1)),
+                                                          Eigen::Quaterniond(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized()});
+    setContactPrefilter(false);
+    const CheckResult plain = checker.check(q, &allowance);
+    setContactPrefilter(true);
+    const CheckResult filtered = checker.check(q, &allowance);
+    ASSERT_EQ(plain.valid, filtered.valid) << "configuration " << i;
+    ASSERT_EQ(plain.offending, filtered.offending) << "configuration " << i;
+    ASSERT_NEAR(plain.depth, filtered.depth, 1e-12) << "configuration " << i;
+    if (!plain.valid) {
+      ASSERT_EQ(plain.geom1, filtered.geom1);
+      ASSERT_EQ(plain.geom2, filtered.geom2);
+    }
+    colliding += !plain.valid;
+  }
+  EXPECT_GT(colliding, 100);  // the comparison saw many real collisions of the moving arm
+  EXPECT_LT(colliding, 1400);
 }
