@@ -13,6 +13,7 @@ RingGeometry ringGeometry(const mjModel* m, int ringBody, const std::string& whe
     if (m->geom_bodyid[i] != ringBody || m->geom_type[i] != mjGEOM_CAPSULE) continue;
     const Pose local = Pose::fromMujoco(m->geom_pos + 3 * i, m->geom_quat + 4 * i);
     const Eigen::Vector3d half = local.q * Eigen::Vector3d(0, 0, m->geom_size[3 * i + 1]);
+    g.axes.push_back({Eigen::Vector3d(local.p - half), Eigen::Vector3d(local.p + half)});
     for (const Eigen::Vector3d& end : {Eigen::Vector3d(local.p + half), Eigen::Vector3d(local.p - half)}) {
       if (std::abs(end.z()) > 1e-6)
         throw InputError(where, "ring geoms", "capsule end off the ring's xy plane");

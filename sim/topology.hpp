@@ -2,7 +2,9 @@
 // The puzzle's topology: how the ring's closed centre line links each hole of the card.
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "sim/pose.hpp"
 
@@ -10,9 +12,12 @@ namespace tangle::sim {
 
 // The ring as the model builds it: a chain of capsules on a circle in the body's xy plane.
 struct RingGeometry {
-  double centreRadius = 0;  // radius of the tube's centre line (m)
+  double centreRadius = 0;  // radius of the circle the capsule ends lie on (m)
   double tubeRadius = 0;    // capsule radius (m)
   int segments = 0;
+  // Each capsule's axis (its two end points, ring frame): the tube's real centre line, a polygon
+  // inscribed in the circle (up to R (1 - cos(half a segment's angle)) inside it).
+  std::vector<std::array<Eigen::Vector3d, 2>> axes;
 };
 
 // Reads the capsules of body `ring` (their end points lie on the centre circle). Throws

@@ -12,7 +12,7 @@ namespace tangle::planner {
 struct Grasp {
   int id = 0;                // 0..23: position * 4 + (aligned ? 2 : 0) + (flipped ? 1 : 0)
   int position = 0;          // 0..5 along the ring
-  double angle = 0;          // where on the ring (rad from the gap's centre, about ring z)
+  double angle = 0;          // where on the ring (rad from the gap's centre, about ring z): its capsule's middle
   bool aligned = false;      // approach axis normal to the ring plane (else in the plane)
   bool flipped = false;      // turned half a turn about the approach axis
   sim::Pose ringToTool;      // tool frame in the ring frame: x = approach, y = finger closing
@@ -24,7 +24,8 @@ struct Grasp {
 // along y, so the tube runs along z through the tool origin, between the pads.
 std::vector<Grasp> makeGraspSet(const sim::RingGeometry& ring);
 
-// Positions along the ring, spread evenly over the arc away from the gap (degrees from the gap).
+// Positions along the ring, spread evenly over the arc away from the gap (degrees from the gap);
+// each grasp sits at the middle of the capsule that spans its angle.
 inline constexpr double kGraspAnglesDeg[6] = {40, 96, 152, 208, 264, 320};
 
 }  // namespace tangle::planner
