@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "apps/model_input.hpp"
 #include "sim/collision.hpp"
 #include "sim/error.hpp"
 #include "sim/puzzle.hpp"
@@ -12,7 +13,7 @@ namespace tangle::apps {
 namespace {
 
 int runCheck(const std::string& path) {
-  sim::ModelPtr m = sim::loadModel(path);
+  sim::ModelPtr m = loadModelInput(path);  // a URDF is validated with urdfdom first
   std::printf("%s: nq %d, nv %d, nbody %d, ngeom %d, nu %d, nkey %d\n", path.c_str(), m->nq, m->nv,
               m->nbody, m->ngeom, m->nu, m->nkey);
   sim::DataPtr d = sim::makeData(m.get());
@@ -24,6 +25,8 @@ int runCheck(const std::string& path) {
                 puzzle.ring.segments, puzzle.ring.centreRadius * 1e3, puzzle.ring.tubeRadius * 1e3);
   }
   sim::CollisionChecker checker(m.get());
+  // An overflow is reported below as one line naming the file, not as MuJoCo's warning too.
+  const sim::QuietContactFullWarning quiet;
   int bad = 0;
   const int nstates = std::max(1, m->nkey);
   for (int k = 0; k < nstates; ++k) {
@@ -34,8 +37,14 @@ int runCheck(const std::string& path) {
     mj_kinematics(m.get(), d.get());
     const char* keyName = m->nkey > 0 ? mj_id2name(m.get(), mjOBJ_KEY, k) : nullptr;
     const std::string label = m->nkey > 0 ? "key '" + std::string(keyName ? keyName : "?") + "'" : "qpos0";
-    const sim::CheckResult r =
-        checker.check(std::span<const double>(d->qpos, static_cast<size_t>(m->nq)));
+    sim::CheckResult r;
+    try {
+      r = checker.check(std::span<const double>(d->qpos, static_cast<size_t>(m->nq)));
+    } catch (const ContactBufferFull& e) {
+      throw InputError(path, "size/nconmax",
+                       "contact buffer full at " + label + " (room for " +
+                           std::to_string(e.capacity()) + " contacts): raise <size nconmax>");
+    }
     std::printf("%s: %s", label.c_str(), checker.describe(r).c_str());
     if (hasPuzzle) {
       const auto link = puzzle.linking(m.get(), puzzle.ringPose({d->qpos, static_cast<size_t>(m->nq)}));

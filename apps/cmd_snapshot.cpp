@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/model_input.hpp"
 #include "render/png_writer.hpp"
 #include "render/renderer.hpp"
 #include "sim/error.hpp"
@@ -80,7 +81,7 @@ void runSnapshot(const SnapshotOptions& o) {
   const auto size = parseSize(o.size);  // validated by CLI11 already
   if (!size) throw InputError("--size", "", "expected WxH, got '" + o.size + "'");
 
-  sim::ModelPtr model = sim::loadModel(o.model);
+  sim::ModelPtr model = loadModelInput(o.model);  // a URDF is validated with urdfdom first
   const mjModel* m = model.get();
   sim::DataPtr data = sim::makeData(m);
   mjData* d = data.get();
@@ -127,7 +128,7 @@ void runSnapshot(const SnapshotOptions& o) {
 void addSnapshotCommand(CLI::App& app) {
   auto o = std::make_shared<SnapshotOptions>();
   CLI::App* sub = app.add_subcommand("snapshot", "Render one state of a model to a PNG");
-  sub->add_option("model", o->model, "MJCF model file")->required();
+  sub->add_option("model", o->model, "MJCF (or URDF) model file")->required();
   sub->add_option("out", o->out, "output PNG file")->required();
   sub->add_option("--key", o->key, "start from this keyframe (by name)");
   sub->add_option("--qpos", o->qpos, "joint positions v1,v2,... (exactly nq values)")

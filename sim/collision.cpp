@@ -178,7 +178,7 @@ CheckResult CollisionChecker::check(const std::function<void(mjData*)>& setState
   if (d->warning[mjWARN_CONTACTFULL].number > 0) {
     release(std::move(d));
     // Dropped contacts would make a colliding state look free: never answer in that case.
-    throw MujocoError("contact buffer full (raise <size nconmax> in the model)");
+    throw ContactBufferFull(model_->nconmax);
   }
   const CheckResult r = evaluate(d.get(), allowance);
   release(std::move(d));

@@ -33,4 +33,19 @@ class MujocoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// CollisionChecker found more contacts than the model's <size nconmax> holds (MuJoCo dropped
+// some, so a colliding state could look free). Thrown where the model's file is unknown; a tool
+// that knows it reports InputError(file, "size/nconmax", ...) instead (apps/cmd_check.cpp).
+class ContactBufferFull : public MujocoError {
+ public:
+  explicit ContactBufferFull(int capacity)
+      : MujocoError("contact buffer full (room for " + std::to_string(capacity) +
+                    " contacts): raise <size nconmax> in the model"),
+        capacity_(capacity) {}
+  int capacity() const { return capacity_; }  // the model's nconmax
+
+ private:
+  int capacity_;
+};
+
 }  // namespace tangle

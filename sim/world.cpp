@@ -39,8 +39,28 @@ std::string oneLine(const char* msg) {
 
 void throwingError(const char* msg) { throw MujocoError("MuJoCo error: " + oneLine(msg)); }
 
+thread_local int quietContactFull = 0;  // QuietContactFullWarning scopes alive on this thread
+
+// MuJoCo's text for mjWARN_CONTACTFULL up to its number ("... nconmax above "), taken from
+// MuJoCo itself so it follows the library version.
+bool isContactFullWarning(const char* msg) {
+  static const std::string prefix = [] {
+    const std::string text = mju_warningText(mjWARN_CONTACTFULL, 987654321);
+    return text.substr(0, text.find("987654321"));
+  }();
+  return !prefix.empty() && std::string(msg).rfind(prefix, 0) == 0;
+}
+
 void loggingWarning(const char* msg) {
+  if (quietContactFull > 0 && isContactFullWarning(msg)) return;
   std::fprintf(stderr, "tangle: MuJoCo warning: %s\n", oneLine(msg).c_str());
+}
+
+// The model path must name a regular file (readTextFile in modelgen says the same).
+void requireRegularFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
 }
 
 }  // namespace
@@ -56,7 +76,7 @@ void installMujocoHandlers() {
 
 ModelPtr loadModel(const std::string& path) {
   installMujocoHandlers();
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  requireRegularFile(path);
   char err[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   if (!m) throw InputError(path, "", err[0] ? oneLine(err) : "MuJoCo could not load the model");
@@ -66,7 +86,7 @@ ModelPtr loadModel(const std::string& path) {
 ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& worldbodyXml,
                              const std::string& where) {
   namespace fs = std::filesystem;
-  if (!fs::is_regular_file(basePath)) throw InputError(basePath, "", "no such file");
+  requireRegularFile(basePath);
   char tmpl[] = "/tmp/tangle-model-XXXXXX";
   if (!mkdtemp(tmpl)) throw InputError(where, "", "cannot create a temporary folder");
   const fs::path dir(tmpl);
@@ -91,6 +111,9 @@ ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& wor
   if (!m) throw InputError(where, "obstacles", "MuJoCo rejected the model: " + oneLine(err));
   return ModelPtr(m);
 }
+
+QuietContactFullWarning::QuietContactFullWarning() { ++quietContactFull; }
+QuietContactFullWarning::~QuietContactFullWarning() { --quietContactFull; }
 
 DataPtr makeData(const mjModel* m) {
   mjData* d = mj_makeData(m);

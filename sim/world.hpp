@@ -11,6 +11,17 @@ namespace tangle::sim {
 // called by every loader, so no tool can forget it.
 void installMujocoHandlers();
 
+// While one lives, MuJoCo's "contact buffer full" warning is not printed by this thread: for
+// callers that report the overflow themselves (CollisionChecker throws ContactBufferFull, and
+// `tangle check` turns that into one line naming the model file). Other warnings still print.
+class QuietContactFullWarning {
+ public:
+  QuietContactFullWarning();
+  ~QuietContactFullWarning();
+  QuietContactFullWarning(const QuietContactFullWarning&) = delete;
+  QuietContactFullWarning& operator=(const QuietContactFullWarning&) = delete;
+};
+
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };

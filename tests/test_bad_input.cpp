@@ -258,15 +258,25 @@ std::vector<Case> allCases() {
     const std::string pre = cmd == "check" ? "Check" : "Snapshot";
     add({
         {pre + "MissingFile", args("@F/no_such_model.xml"), 2, {"no_such_model.xml", "no such file"}},
-        {pre + "Directory", args("@F/"), 2, {"bad_input", "no such file"}},
+        {pre + "Directory", args("@F/"), 2, {"bad_input", "not a regular file"}},
         {pre + "MalformedXml", args("@F/model_malformed.xml"), 2, {"model_malformed.xml", "XML parse error", "Line number=3"}},
         {pre + "MujocoRejects", args("@F/model_unknown_attribute.xml"), 2,
          {"model_unknown_attribute.xml", "unrecognized attribute: 'bogus'", "Element 'geom', line 3"}},
-        {pre + "MalformedUrdf", args("@F/urdf_malformed.urdf"), 2, {"urdf_malformed.urdf", "XML parse error"}},
+        {pre + "MalformedUrdf", args("@F/urdf_malformed.urdf"), 2, {"urdf_malformed.urdf", "malformed URDF"}},
+        // A URDF goes through urdfdom first (as in urdf2mjcf), not only MuJoCo's own import.
+        {pre + "UrdfRevoluteWithoutLimit", args("@F/urdf_revolute_no_limit.urdf"), 2,
+         {"urdf_revolute_no_limit.urdf", "shoulder", "does not specify limits"}},
+        {pre + "UrdfLowerAboveUpper", args("@F/urdf_limit_inverted.urdf"), 2,
+         {"urdf_limit_inverted.urdf", ": joint 'shoulder': lower limit above upper limit"}},
+        {pre + "UrdfByRootElement", args("@F/urdf_limit_inverted_xml_ext.xml"), 2,
+         {"urdf_limit_inverted_xml_ext.xml", ": joint 'slider': lower limit above upper limit"}},
+        {pre + "UrdfMissing", args("@F/no_such_model.urdf"), 2, {"no_such_model.urdf", "no such file"}},
     });
   }
   add({
       {"CheckModelWithoutPuzzle", {"check", "@S/tests/fixtures/no_puzzle.xml"}, 2, {"no_puzzle.xml", "body 'card'"}},
+      {"CheckNconmaxTooSmall", {"check", "@F/model_nconmax_small.xml"}, 2,
+       {"model_nconmax_small.xml: size/nconmax: contact buffer full at qpos0 (room for 4 contacts)", "raise <size nconmax>"}},
       {"SnapshotUnknownKey", {"snapshot", "@S/models/scene.xml", "@T/out.png", "--key", "nope"}, 2, {"scene.xml", "key 'nope'"}},
       {"SnapshotUnknownCamera", {"snapshot", "@S/models/scene.xml", "@T/out.png", "--camera", "nope"}, 2, {"scene.xml", "camera 'nope'"}},
       {"SnapshotRingWrongCount", {"snapshot", "@S/models/scene.xml", "@T/out.png", "--ring", "1,2"}, 2, {"scene.xml", "--ring", "got 2"}},
@@ -328,6 +338,12 @@ TEST(BadInputFixtures, ReferencesAreAccepted) {
   const Outcome ring = runTangle({"ring", (tmp / "scen.yaml").string(), "--out", (tmp / "out").string(),
                                   "--time-limit", "1"}, tmp, 15);
   EXPECT_TRUE(ring.exitCode == 0 || ring.exitCode == 1) << ring.err;
+  // The urdf_* rows break this URDF; urdfdom and MuJoCo's own import both accept it.
+  const Outcome urdf = runTangle({"check", (kFixtures / "urdf_ok_reference.urdf").string()}, tmp, 15);
+  EXPECT_EQ(urdf.exitCode, 0) << urdf.err;
+  const Outcome urdfShot = runTangle({"snapshot", (kFixtures / "urdf_ok_reference.urdf").string(),
+                                      (tmp / "urdf.png").string(), "--size", "64x48"}, tmp, 15);
+  EXPECT_EQ(urdfShot.exitCode, 0) << urdfShot.err;
   const Outcome scen = runTangle({"ring", (kFixtures / "scen_ok_reference.yaml").string(), "--out",
                                   (tmp / "out").string(), "--time-limit", "5"}, tmp, 20);
   EXPECT_EQ(scen.exitCode, 0) << scen.err;
