@@ -8,7 +8,7 @@ apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git \
   libmujoco-dev libqhull-dev \
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev \
-  liburdfdom-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
+  liburdfdom-dev libtinyxml-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libosmesa6-dev libpng-dev ffmpeg \
   libgtest-dev libgmock-dev libbenchmark-dev \
   ompl-demos python3-matplotlib \

@@ -31,7 +31,7 @@ const std::string kUrdf = tangle::sim::sourcePath("models/pr2/pr2.urdf");
 const std::string kMjcf = tangle::sim::sourcePath("models/pr2/pr2.xml");
 const char* kRegenerate =
     "models/pr2/pr2.xml is stale. Regenerate it from the source tree with:\n"
-    "  build-pr2/bin/tangle urdf2mjcf models/pr2/pr2.urdf models/pr2/pr2.xml";
+    "  build/bin/tangle urdf2mjcf models/pr2/pr2.urdf models/pr2/pr2.xml";
 
 class TempDir {
  public:
