@@ -40,8 +40,15 @@ class RingWorld {
   }
   const std::string& geometryFingerprint() const { return fingerprint_; }
   bool hasExtraObstacles() const { return extraObstacles_; }
-  // Number of collision checks made so far (all threads).
+  // Number of collision checks made so far (all threads), and how many of them the bounding
+  // test below decided without MuJoCo.
   long checks() const { return checks_.load(); }
+  long farChecks() const { return farChecks_.load(); }
+
+  // A ring farther than this (beyond clearance) from every other geom's bounding box is valid
+  // without running MuJoCo (m). The bound is exact-conservative; the band only keeps the decision
+  // clear of MuJoCo's own rounding.
+  static constexpr double kFarBand = 0.001;
 
  private:
   sim::ModelPtr model_;
@@ -52,7 +59,21 @@ class RingWorld {
   std::string fingerprint_;
   double clearance_ = 0;
   bool extraObstacles_ = false;
-  mutable std::atomic<long> checks_{0};
+  // Cheap exact-conservative pre-test (the ring-level analogue of sim's OBB contact prefilter):
+  // every ring geom lies within ringBound_ of the ring body origin, every other geom inside its
+  // box in obstacles_ (world frame; they never move, qpos0 is restored for each check). A ring
+  // centre more than ringBound_ + clearance + kFarBand outside every box cannot be within the
+  // clearance of anything, so the pose is valid without mj_kinematics / mj_collision.
+  struct Box {
+    Eigen::Vector3d centre, halfExtents;
+    Eigen::Matrix3d rotation;
+  };
+  void prepareFarTest();
+  bool farFromEverything(const sim::Pose& ringWorld) const;
+  std::vector<Box> obstacles_;
+  double ringBound_ = 0;
+  bool farTest_ = false;  // off when some geom has no finite box (plane, height field)
+  mutable std::atomic<long> checks_{0}, farChecks_{0};
 };
 
 }  // namespace tangle::planner
