@@ -1,5 +1,7 @@
 #include "planner/object/ring_space.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 
 namespace tangle::planner {
@@ -35,41 +37,64 @@ sim::Pose interpolate(const sim::Pose& a, const sim::Pose& b, double t) {
   return {a.p + t * (b.p - a.p), a.q.slerp(t, b.q).normalized()};  // Eigen slerp takes the short way
 }
 
+double ringSweep(const sim::Pose& a, const sim::Pose& b, double radius) {
+  // Along interpolate(a, b, t) the orientation turns at constant rate θ about one fixed axis u
+  // (shortest slerp) while the centre moves at Δp. A point r (|r| ≤ radius) from the centre
+  // moves at Δp + θ u × r; u × r ⊥ u, so its speed² = (Δp·u)² + |Δp⊥ + θ u × r|²
+  // ≤ (Δp·u)² + (|Δp⊥| + θ radius)², Δp⊥ = Δp − (Δp·u) u. No point travels farther.
+  const Eigen::Vector3d dp = b.p - a.p;
+  Eigen::Quaterniond d = b.q * a.q.conjugate();
+  if (d.w() < 0) d.coeffs() = -d.coeffs();
+  const double theta = sim::angleBetween(a.q, b.q), s = d.vec().norm();
+  if (s < 1e-12) return dp.norm() + radius * theta;  // no rotation axis to speak of
+  const Eigen::Vector3d u = d.vec() / s;
+  const double along = dp.dot(u), across = (dp - along * u).norm() + radius * theta;
+  return std::sqrt(along * along + across * across);
+}
+
 namespace {
 
-// Checks the interior points i/n (0 < i < n) in bisection order; `lastValid` (if given) receives
-// the largest t such that every checked point below it is valid.
-bool checkSegments(const RingWorld& world, const sim::Pose& a, const sim::Pose& b, double resolution,
-                   double* lastValid) {
-  const int n = std::max(1, static_cast<int>(std::ceil(ringTravel(a, b, world.ringRadius()) / resolution)));
-  if (lastValid) {
-    // Ordered scan so the first invalid point is known exactly.
-    for (int i = 1; i <= n; ++i)
-      if (!world.isValid(interpolate(a, b, static_cast<double>(i) / n))) {
-        *lastValid = static_cast<double>(i - 1) / n;
-        return false;
-      }
-    *lastValid = 1.0;
-    return true;
-  }
-  if (!world.isValid(b)) return false;
-  // Bisection order over the interior points.
-  std::vector<std::pair<int, int>> queue{{1, n - 1}};
-  for (size_t k = 0; k < queue.size(); ++k) {
-    const auto [lo, hi] = queue[k];
-    if (lo > hi) continue;
-    const int mid = (lo + hi) / 2;
-    if (!world.isValid(interpolate(a, b, static_cast<double>(mid) / n))) return false;
-    queue.emplace_back(lo, mid - 1);
-    queue.emplace_back(mid + 1, hi);
-  }
+int motionSteps(const RingWorld& world, const sim::Pose& a, const sim::Pose& b, double resolution) {
+  return std::max(1, static_cast<int>(std::ceil(ringSweep(a, b, world.ringRadius()) / resolution)));
+}
+
+// Checks the points of the ordered scan 1/n .. n/n; `lastValid` receives the largest t such that
+// every point below it is valid.
+bool checkOrdered(const RingWorld& world, const sim::Pose& a, const sim::Pose& b, double resolution,
+                  double* lastValid) {
+  const int n = motionSteps(world, a, b, resolution);
+  for (int i = 1; i <= n; ++i)
+    if (!world.isValid(interpolate(a, b, static_cast<double>(i) / n))) {
+      *lastValid = static_cast<double>(i - 1) / n;
+      return false;
+    }
+  *lastValid = 1.0;
   return true;
 }
 
 }  // namespace
 
+MotionCheck checkRingMotionInterior(const RingWorld& world, const sim::Pose& a, const sim::Pose& b,
+                                    double resolution, int from, int to) {
+  const int n = motionSteps(world, a, b, resolution);
+  // Bisection order over the interior points i/n, 0 < i < n (a fixed order, so a check can stop
+  // after `to` points and resume from there).
+  std::vector<std::pair<int, int>> queue{{1, n - 1}};
+  int index = 0;
+  for (size_t k = 0; k < queue.size(); ++k) {
+    const auto [lo, hi] = queue[k];
+    if (lo > hi) continue;
+    if (index >= to) return MotionCheck::Unfinished;
+    const int mid = (lo + hi) / 2;
+    if (index++ >= from && !world.isValid(interpolate(a, b, static_cast<double>(mid) / n))) return MotionCheck::Invalid;
+    queue.emplace_back(lo, mid - 1);
+    queue.emplace_back(mid + 1, hi);
+  }
+  return MotionCheck::Valid;
+}
+
 bool checkRingMotion(const RingWorld& world, const sim::Pose& a, const sim::Pose& b, double resolution) {
-  return checkSegments(world, a, b, resolution, nullptr);
+  return world.isValid(b) && checkRingMotionInterior(world, a, b, resolution) == MotionCheck::Valid;
 }
 
 RingMotionValidator::RingMotionValidator(const ob::SpaceInformationPtr& si,
@@ -77,7 +102,7 @@ RingMotionValidator::RingMotionValidator(const ob::SpaceInformationPtr& si,
     : ob::MotionValidator(si), world_(std::move(world)), resolution_(resolution) {}
 
 bool RingMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  const bool ok = checkSegments(*world_, stateToPose(s1), stateToPose(s2), resolution_, nullptr);
+  const bool ok = checkRingMotion(*world_, stateToPose(s1), stateToPose(s2), resolution_);
   if (ok) ++valid_;
   else ++invalid_;
   return ok;
@@ -87,7 +112,7 @@ bool RingMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                       std::pair<ob::State*, double>& lastValid) const {
   double t = 0;
   const sim::Pose a = stateToPose(s1), b = stateToPose(s2);
-  const bool ok = checkSegments(*world_, a, b, resolution_, &t);
+  const bool ok = checkOrdered(*world_, a, b, resolution_, &t);
   lastValid.second = t;
   if (lastValid.first) poseToState(interpolate(a, b, t), lastValid.first);
   if (ok) ++valid_;
