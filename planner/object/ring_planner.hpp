@@ -19,7 +19,7 @@ struct RingQueryResult {
   std::vector<sim::Pose> waypoints; // card frame, after shortcutting (roadmap vertices + ends)
   std::vector<sim::Pose> path;      // card frame, densified (params.densifyStep / densifyAngle)
   double seconds = 0;
-  int roadmapPathEdges = 0;         // edges of the A* path before shortcutting
+  int roadmapPathEdges = 0;         // edges of the A* route (links included) before shortcutting
   int edgesInvalidated = 0;         // roadmap edges found blocked in this world (lazy check)
   long collisionChecks = 0;
 };
@@ -58,14 +58,19 @@ class RingPlanner {
 
  private:
   enum class EdgeState : char { Unknown, Valid, Invalid };
-  // Valid links from `pose` to its nearest roadmap vertices (vertex, cost), nearest first.
+  // Valid links from `pose` to its nearest roadmap vertices (vertex, cost), nearest first; for
+  // grow and addVertex (a query links lazily instead).
   std::vector<std::pair<int, double>> links(const sim::Pose& pose, int k,
-                                            const ompl::base::PlannerTerminationCondition& ptc,
-                                            int maxLinks = 1 << 30) const;
+                                            const ompl::base::PlannerTerminationCondition& ptc) const;
   void stampGeometry();
   // What a roadmap's edges were validated against: geometry, clearance and resolution.
   std::string validationKey() const;
   EdgeState& edgeState(int a, int b);
+  // Motion check for ends known valid (the start and goal, checked first; roadmap vertices).
+  bool interiorValid(const sim::Pose& a, const sim::Pose& b) const;
+  // Trusted roadmaps: always; otherwise each vertex is checked once in this world.
+  bool vertexValid(int v);
+  std::vector<sim::Pose> withoutRepeats(std::vector<sim::Pose> waypoints) const;
   std::vector<sim::Pose> shortcut(std::vector<sim::Pose> path, const ompl::base::PlannerTerminationCondition& ptc);
   std::vector<sim::Pose> densify(const std::vector<sim::Pose>& waypoints) const;
   sim::Pose sampleNear(const sim::Pose& centre, double sigma);
@@ -76,6 +81,7 @@ class RingPlanner {
   RingPlannerParams params_;
   std::mt19937_64 rng_;
   std::vector<std::vector<std::pair<int, EdgeState>>> edgeStates_;  // per vertex, lazily filled
+  std::vector<EdgeState> vertexStates_;  // untrusted roadmaps only, lazily filled
   // Roadmap edges are trusted without re-checking only on the geometry they were grown on and
   // with no extra obstacles; otherwise each is checked once, when a search first uses it.
   bool trustEdges_ = false;
