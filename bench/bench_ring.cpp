@@ -2,13 +2,18 @@
 // scenarios. Prints a Markdown table: problem x planner (+ valid-state sampler) -> success rate,
 // median time of successes, median time overall; and our roadmap planner over the same seeds.
 //   bench_ring [--runs N] [--time-limit S] [--planners a,b,...] [--samplers a,b,...]
-//              [--problems takeout,...] [--seed N] [--out FILE.md]
+//              [--problems takeout,...] [--seed N] [--out FILE.md] [--roadmap-only [--reps R]]
 // Progress goes to stderr; the table to stdout (and FILE.md).
+// --roadmap-only: no baselines; our planner's pure query (RingQueryResult::seconds, world and
+// roadmap loaded once per problem) over seeds seed..seed+runs-1, each seed repeated R times
+// (default 1), with median/min/max wall time, median thread CPU time (robust to a loaded
+// machine), collision checks and path length — the figures of docs/ring-planner.md.
 #include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -39,6 +44,56 @@ std::string row(const std::string& problem, const std::string& who, const RunSum
          seconds(m.medianSeconds) + " | " + seconds(medianCpu) + " | " + note + " |\n";
 }
 
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Ring travel of the shortcut path (the quality the query optimises), m.
+double pathTravel(const std::vector<sim::Pose>& w, double radius) {
+  double t = 0;
+  for (size_t i = 0; i + 1 < w.size(); ++i) t += ringTravel(w[i], w[i + 1], radius);
+  return t;
+}
+
+// Our planner alone, `runs` seeds x `reps` repetitions per problem; one Markdown row each.
+std::string roadmapOnly(const std::vector<std::string>& problems, int runs, int reps, std::uint64_t seed) {
+  std::ostringstream t;
+  t << "| problem | queries | solved | median ms | min ms | max ms | median CPU ms | median checks | median path travel (m) | median poses |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& name : problems) {
+    const Scenario s = loadScenario(sim::sourcePath("scenarios/" + name + ".yaml"));
+    auto world = makeRingWorld(s);
+    checkScenarioPoses(s, *world);
+    auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
+    RingPlannerParams params;
+    params.resolution = s.resolution;
+    std::vector<double> ms, cpu, checks, travel, poses;
+    int solved = 0;
+    for (int i = 0; i < runs; ++i)
+      for (int k = 0; k < reps; ++k) {
+        RingPlanner p(world, roadmap, params, seed + static_cast<std::uint64_t>(i));
+        const double c0 = threadCpuSeconds();
+        const auto r = p.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+        cpu.push_back((threadCpuSeconds() - c0) * 1e3);
+        ms.push_back(r.seconds * 1e3);
+        solved += r.solved;
+        checks.push_back(static_cast<double>(r.collisionChecks));
+        travel.push_back(pathTravel(r.waypoints, world->ringRadius()));
+        poses.push_back(static_cast<double>(r.path.size()));
+      }
+    char b[256];
+    std::snprintf(b, sizeof b, "| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.0f | %.4f | %.0f |\n",
+                  problemName(s.problem).c_str(), ms.size(), solved, median(ms),
+                  *std::min_element(ms.begin(), ms.end()), *std::max_element(ms.begin(), ms.end()), median(cpu),
+                  median(checks), median(travel), median(poses));
+    t << b;
+    std::fprintf(stderr, "%s", b);
+  }
+  return t.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,6 +104,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> planners = baselinePlanners(), samplers{"uniform"};
   std::vector<std::string> problems{"takeout", "flipreinsert", "changehole", "centerhook"};
   std::string out;
+  bool roadmapOnlyMode = false;
+  int reps = 1;
+  app.add_flag("--roadmap-only", roadmapOnlyMode, "only our roadmap planner's query times (no baselines)");
+  app.add_option("--reps", reps, "with --roadmap-only: repetitions of each seed")->check(CLI::PositiveNumber);
   app.add_option("--runs", runs, "runs (seeds) per cell")->check(CLI::PositiveNumber);
   app.add_option("--time-limit", limit, "seconds per baseline run")->check(CLI::PositiveNumber);
   app.add_option("--planners", planners, "comma-separated OMPL planners")->delimiter(',');
@@ -65,6 +124,16 @@ int main(int argc, char** argv) {
     for (const auto& s : samplers)
       if (std::find(baselineSamplers().begin(), baselineSamplers().end(), s) == baselineSamplers().end())
         throw InputError("command line", "--samplers", "unknown sampler '" + s + "'");
+    if (roadmapOnlyMode) {
+      const std::string table = roadmapOnly(problems, runs, reps, seed);
+      std::fputs(table.c_str(), stdout);
+      if (!out.empty()) {
+        std::ofstream f(out);
+        if (!f) throw InputError(out, "", "cannot write");
+        f << table;
+      }
+      return 0;
+    }
     std::ostringstream table;
     table << "| problem | planner | solved | median time (successes) | median time (all runs) | median CPU (all runs) | note |\n"
           << "|---|---|---|---|---|---|---|\n";

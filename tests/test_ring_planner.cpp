@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "planner/object/ring_problem.hpp"
 #include "sim/error.hpp"
@@ -115,6 +116,22 @@ TEST(RingPlanner, AllFourProblemsSolveOnTwentySeeds) {
   }
 }
 
+// A roadmap whose validation key differs from the world's (here: another resolution) is not
+// trusted: every vertex, edge and link a route uses is checked lazily in the query. The four
+// problems still solve and the paths pass the dense re-check.
+TEST(RingPlanner, UntrustedRoadmapIsCheckedLazilyAndStillSolves) {
+  for (const char* name : kProblems) {
+    const Scenario s = scenario(name);
+    auto world = makeRingWorld(s);
+    RingPlannerParams params;
+    params.resolution = 0.0008;
+    RingPlanner planner(world, shippedRoadmap(s), params, 1);
+    const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+    ASSERT_TRUE(r.solved) << name << ": " << r.failure;
+    expectPathValid(*world, s, r.path);
+  }
+}
+
 TEST(RingPlanner, SameSeedSamePath) {
   const Scenario s = scenario("centerhook");
   auto world = makeRingWorld(s);
@@ -168,6 +185,71 @@ TEST(RingPlanner, ObstacleAcrossTheDefaultPathIsAvoidedOrFailsInTime) {
   } else {
     EXPECT_FALSE(r.failure.empty());
   }
+}
+
+// The far test in RingWorld::check (no MuJoCo for a ring far from everything) never changes an
+// answer: compared with a plain checker at the same clearance on poses near and far from the card.
+TEST(RingWorld, FarTestAgreesWithTheCollisionChecker) {
+  const Scenario s = scenario("takeout");
+  auto world = makeRingWorld(s);
+  sim::CollisionChecker checker(world->model(), sim::CheckerOptions{0.0, world->clearance()});
+  std::vector<double> q(world->model()->qpos0, world->model()->qpos0 + world->model()->nq);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const long far0 = world->farChecks();
+  int valid = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double scale = i % 2 ? 0.12 : 0.35;  // half close to the card, half spread out
+    sim::Pose p{Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng)), Eigen::Quaterniond::UnitRandom()};
+    world->puzzle().setRingPose(q, world->cardPose() * p);
+    const bool expected = checker.isValid(q);
+    ASSERT_EQ(world->isValid(p), expected) << "pose " << i;
+    valid += expected;
+  }
+  const long far = world->farChecks() - far0;
+  EXPECT_GT(far, 100);         // the test does decide poses ...
+  EXPECT_LT(far, valid);       // ... but only valid ones, and not all of them
+}
+
+// ringSweep bounds the travel of every ring point along a motion (so checking every
+// `resolution` of it keeps consecutive checks <= resolution apart for every point), and is never
+// more than ringTravel. Measured on points of the ring's surface, independently of the bound.
+TEST(RingSpace, SweepBoundsTheTravelOfEveryRingPoint) {
+  const Scenario s = scenario("centerhook");
+  auto world = makeRingWorld(s);
+  const double radius = world->ringRadius(), rho = world->puzzle().ring.centreRadius, tube = world->puzzle().ring.tubeRadius;
+  std::vector<Eigen::Vector3d> points;  // on the torus the capsules approximate (ring frame)
+  for (int a = 0; a < 24; ++a)
+    for (int b = 0; b < 6; ++b) {
+      const double al = a * M_PI / 12, be = b * M_PI / 3;
+      const Eigen::Vector3d radial(std::cos(al), std::sin(al), 0);
+      points.push_back((rho + tube * std::cos(be)) * radial + Eigen::Vector3d(0, 0, tube * std::sin(be)));
+    }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double tightest = 0;
+  for (int m = 0; m < 150; ++m) {
+    const sim::Pose a{Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), Eigen::Quaterniond::UnitRandom()};
+    sim::Pose b{a.p + Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)), Eigen::Quaterniond::UnitRandom()};
+    if (m % 3 == 0) b.q = (sim::axisAngle(Eigen::Vector3d(u(rng), u(rng), u(rng)), 0.3 * u(rng)) * a.q).normalized();
+    if (m % 3 == 1) b.p = a.p + 0.05 * u(rng) * (b.q * a.q.conjugate()).vec().normalized();  // along the axis
+    const double sweep = ringSweep(a, b, radius);
+    EXPECT_LE(sweep, ringTravel(a, b, radius) + 1e-12);
+    double worst = 0;
+    for (const auto& r : points) {
+      double length = 0;  // the point's path, as a polygon of 200 chords (<= the arc length)
+      Eigen::Vector3d prev = a * r;
+      for (int k = 1; k <= 200; ++k) {
+        const Eigen::Vector3d x = interpolate(a, b, k / 200.0) * r;
+        length += (x - prev).norm();
+        prev = x;
+      }
+      worst = std::max(worst, length);
+    }
+    EXPECT_LE(worst, sweep * (1 + 1e-9) + 1e-12) << "motion " << m;
+    tightest = std::max(tightest, worst / sweep);
+  }
+  EXPECT_GT(tightest, 0.97);  // and it is not loose
 }
 
 TEST(Roadmap, FileRoundTripKeepsVerticesEdgesAndComponents) {
