@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <set>
@@ -277,6 +278,142 @@ TEST_F(pr2_model, RealSelfCollisionsAreDetected) {
   setArm("r", {0.7, 0, 0, 0, 0, 0, 0});
   setArm("l", {-0.7, 0, 0, 0, 0, 0, 0});
   EXPECT_TRUE(touches("r_", "l_upper_arm_link") || touches("r_", "l_elbow_flex_link"));
+}
+
+// --- The wrist end of the forearm -----------------------------------------------------------
+// The forearm body cylinder ends at x 0.25 and the wrist-flex cylinder starts at x 0.281 on the arm
+// axis. Between them a 12 mm ring tube (a sphere of radius 6 mm) on the axis touched nothing for
+// x 0.256 ... 0.275. Two geoms close that hole: `<s>_forearm_link_wrist_collision` (cylinder) and
+// `<s>_forearm_link_wrist_sides_collision` (box). They fill only the part of the section that the
+// hand never reaches, so the hand folds exactly as far as before.
+
+bool isHandGeom(const mjModel* m, int g, const std::string& side) {
+  return std::string(mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g])).rfind(side + "_gripper", 0) == 0;
+}
+bool isWristEndGeom(const mjModel* m, int g, const std::string& side) {
+  const char* n = mj_id2name(m, mjOBJ_GEOM, g);
+  return n && std::string(n).rfind(side + "_forearm_link_wrist", 0) == 0;
+}
+
+TEST_F(pr2_model, ForearmWristEndStopsARingTube) {
+  const tangle::sim::ModelPtr pm = tangle::sim::loadModelWithExtras(
+      tangle::sim::sourcePath("models/pr2/pr2.xml"),
+      "    <body name=\"probe\" mocap=\"true\" pos=\"0 0 -5\">\n"
+      "      <geom name=\"probe\" type=\"sphere\" size=\"0.006\" contype=\"1\" conaffinity=\"1\"/>\n"
+      "    </body>\n",
+      "probe");
+  const mjModel* pmm = pm.get();
+  const DataPtr pd = tangle::sim::makeData(pmm);
+  const int probe = mj_name2id(pmm, mjOBJ_GEOM, "probe");
+  const int mocap = pmm->body_mocapid[mj_name2id(pmm, mjOBJ_BODY, "probe")];
+  ASSERT_GE(probe, 0);
+  ASSERT_GE(mocap, 0);
+  const auto set = [&](const std::string& joint, double q) {
+    pd->qpos[pmm->jnt_qposadr[mj_name2id(pmm, mjOBJ_JOINT, joint.c_str())]] = q;
+  };
+  // Probe centres in the forearm frame: on the axis over the whole former hole, and below or beside
+  // the axis where the real forearm is and the hand never comes.
+  std::vector<Eigen::Vector3d> points;
+  for (double x = 0.25; x <= 0.30001; x += 0.005) points.emplace_back(x, 0, 0);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.27, 0, 0.004), Eigen::Vector3d(0.27, 0, -0.03),
+                                   Eigen::Vector3d(0.265, 0.035, -0.01), Eigen::Vector3d(0.265, -0.035, -0.01),
+                                   Eigen::Vector3d(0.30, 0.03, -0.02), Eigen::Vector3d(0.31, 0, -0.045)})
+    points.push_back(p);
+  for (const char* s : {"r", "l"}) {
+    const std::string side = s;
+    const int forearm = mj_name2id(pmm, mjOBJ_BODY, (side + "_forearm_link").c_str());
+    for (const ArmPose* pose : {&kZero, side == "r" ? &kRUntucked : &kLUntucked}) {
+      mj_resetData(pmm, pd.get());
+      for (std::size_t i = 0; i < kArm.size(); ++i) set(side + "_" + kArm[i] + "_joint", (*pose)[i]);
+      mj_kinematics(pmm, pd.get());
+      const Eigen::Vector3d origin = Eigen::Map<const Eigen::Vector3d>(pd->xpos + 3 * forearm);
+      const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(pd->xmat + 9 * forearm);
+      for (const Eigen::Vector3d& p : points) {
+        const Eigen::Vector3d w = origin + R * p;
+        mju_copy3(pd->mocap_pos + 3 * mocap, w.data());
+        mj_kinematics(pmm, pd.get());
+        mj_collision(pmm, pd.get());
+        bool hit = false;
+        for (int c = 0; c < pd->ncon; ++c) {
+          const mjContact& con = pd->contact[c];
+          if (con.dist >= 0 || (con.geom1 != probe && con.geom2 != probe)) continue;
+          hit = hit || pmm->geom_bodyid[con.geom1 == probe ? con.geom2 : con.geom1] == forearm;
+        }
+        EXPECT_TRUE(hit) << side << " forearm: a 12 mm tube at forearm-frame (" << p.transpose()
+                         << ") touches no forearm geom";
+      }
+    }
+  }
+}
+
+TEST_F(pr2_model, PalmFoldsFlatAgainstTheForearm) {
+  // The hard limit wrist_flex = -2.18 with the palm flat (wrist_roll 0 or pi), grippers closed or
+  // open: the hand touches no forearm geom.
+  for (const char* s : {"r", "l"})
+    for (double roll : {0.0, M_PI})
+      for (double grip : {0.0, 0.548}) {
+        mj_resetData(m(), d());
+        setJoint(std::string(s) + "_wrist_flex_joint", -2.18);
+        setJoint(std::string(s) + "_wrist_roll_joint", roll);
+        setGripper(s, grip);
+        EXPECT_FALSE(touches(std::string(s) + "_gripper", std::string(s) + "_forearm_link"))
+            << s << " roll " << roll << " grip " << grip;
+      }
+}
+
+TEST_F(pr2_model, WristEndGeomsNeverStopTheFold) {
+  // At 8 wrist rolls, closed and open, the wrist is flexed from 0 to the hard limit -2.18. At
+  // oblique rolls the palm box already reaches the end of the forearm body cylinder before -2.18
+  // (at -1.83 for roll 60 deg; a known limit, README). Until that happens, the hand must stay at
+  // least 2.5 mm from the wrist-end geoms (measured: 2.97 mm), so they take no fold range away,
+  // not even under the 3 mm transit clearance. A private copy carries a 2.5 mm margin on them, so
+  // every closer approach shows up as a contact.
+  const tangle::sim::ModelPtr mc(mj_copyModel(nullptr, m()));
+  constexpr double kNeed = 0.0025;
+  for (int g = 0; g < mc->ngeom; ++g)
+    if (isWristEndGeom(mc.get(), g, "r") || isWristEndGeom(mc.get(), g, "l")) mc->geom_margin[g] = kNeed;
+  const DataPtr dc = tangle::sim::makeData(mc.get());
+  const auto set = [&](const std::string& joint, double q) {
+    dc->qpos[mc->jnt_qposadr[mj_name2id(mc.get(), mjOBJ_JOINT, joint.c_str())]] = q;
+  };
+  int checkedGeoms = 0;
+  for (int g = 0; g < mc->ngeom; ++g) checkedGeoms += isWristEndGeom(mc.get(), g, "r") + isWristEndGeom(mc.get(), g, "l");
+  EXPECT_EQ(checkedGeoms, 4) << "two wrist-end geoms per forearm";
+  for (const char* s : {"r", "l"}) {
+    const std::string side = s;
+    const int body = mj_name2id(mc.get(), mjOBJ_GEOM, (side + "_forearm_link_collision").c_str());
+    ASSERT_GE(body, 0);
+    for (int k = 0; k < 8; ++k)
+      for (double grip : {0.0, 0.548}) {
+        double reached = 0;
+        for (int i = 0; i <= 218; ++i) {
+          const double flex = -0.01 * i;
+          mj_resetData(mc.get(), dc.get());
+          set(side + "_wrist_flex_joint", flex);
+          set(side + "_wrist_roll_joint", k * M_PI / 4);
+          for (const char* f : {"_gripper_l_finger_joint", "_gripper_r_finger_joint",
+                                "_gripper_l_finger_tip_joint", "_gripper_r_finger_tip_joint"})
+            set(side + f, grip);
+          mj_kinematics(mc.get(), dc.get());
+          mj_collision(mc.get(), dc.get());
+          bool bodyHit = false;
+          double nearest = 1;
+          for (int c = 0; c < dc->ncon; ++c) {
+            const mjContact& con = dc->contact[c];
+            const bool h1 = isHandGeom(mc.get(), con.geom1, side), h2 = isHandGeom(mc.get(), con.geom2, side);
+            if (h1 == h2) continue;
+            const int other = h1 ? con.geom2 : con.geom1;
+            if (other == body && con.dist < 0) bodyHit = true;
+            if (isWristEndGeom(mc.get(), other, side)) nearest = std::min(nearest, con.dist);
+          }
+          if (bodyHit) break;  // the body cylinder stops the hand here, as it did before
+          EXPECT_GE(nearest, kNeed) << side << " roll " << k * 45 << " deg, grip " << grip << ", flex " << flex;
+          reached = flex;
+        }
+        if (k % 4 == 0) EXPECT_NEAR(reached, -2.18, 1e-9) << side << " palm flat: the full fold";
+        else EXPECT_LT(reached, -1.8) << side << " roll " << k * 45 << " deg";
+      }
+  }
 }
 
 // Distance between the inner faces of the two fingertip pads, measured from the compiled geoms

@@ -412,10 +412,39 @@
       <geometry><cylinder radius="0.053" length="0.11"/></geometry>
       <material name="pr2_white"/>
     </visual>
-    <!-- forearm body along x (mesh x [0.095, 0.357], section about +-0.06) -->
+    <!-- forearm body along x (mesh x [0.095, 0.357], section about +-0.06); it ends at x 0.25 because
+         the folded palm sweeps the upper half of the section between there and the wrist -->
     <collision name="r_forearm_link_collision">
       <origin xyz="0.195 0 0" rpy="0 1.5707963267949 0"/>
       <geometry><cylinder radius="0.053" length="0.11"/></geometry>
+    </collision>
+    <!-- wrist end of the forearm, x [0.24, 0.321] (from inside the body cylinder to the wrist-flex
+         axis): only the part of the section the hand never reaches. The hand folds towards +z, so
+         the lower half is free; above the axis only a low cap is. A cylinder r 0.03 whose axis is
+         0.023 below the forearm axis: its bottom is flush with the body cylinder (z -0.053), its
+         top 7 mm above the axis. Together with the box below it closes the hole between the body
+         cylinder and the wrist-flex cylinder, through which a 12 mm ring tube used to pass. Both
+         stay >= 2.9 mm from the palm and fingers over every wrist roll, gripper opening and wrist
+         flex that the body cylinder allows (models/pr2/README.md) -->
+    <visual>
+      <origin xyz="0.2805 0 -0.023" rpy="0 1.5707963267949 0"/>
+      <geometry><cylinder radius="0.03" length="0.081"/></geometry>
+      <material name="pr2_white"/>
+    </visual>
+    <collision name="r_forearm_link_wrist_collision">
+      <origin xyz="0.2805 0 -0.023" rpy="0 1.5707963267949 0"/>
+      <geometry><cylinder radius="0.03" length="0.081"/></geometry>
+    </collision>
+    <!-- ... and its sides: a box y +-0.045, z [-0.028, -0.002] (corners on the r 0.053 section).
+         Its top is 2 mm below the axis: the palm passes just above it at oblique wrist rolls -->
+    <visual>
+      <origin xyz="0.2805 0 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.081 0.09 0.026"/></geometry>
+      <material name="pr2_white"/>
+    </visual>
+    <collision name="r_forearm_link_wrist_sides_collision">
+      <origin xyz="0.2805 0 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.081 0.09 0.026"/></geometry>
     </collision>
   </link>
 
@@ -829,10 +858,39 @@
       <geometry><cylinder radius="0.053" length="0.11"/></geometry>
       <material name="pr2_white"/>
     </visual>
-    <!-- forearm body along x (mesh x [0.095, 0.357], section about +-0.06) -->
+    <!-- forearm body along x (mesh x [0.095, 0.357], section about +-0.06); it ends at x 0.25 because
+         the folded palm sweeps the upper half of the section between there and the wrist -->
     <collision name="l_forearm_link_collision">
       <origin xyz="0.195 0 0" rpy="0 1.5707963267949 0"/>
       <geometry><cylinder radius="0.053" length="0.11"/></geometry>
+    </collision>
+    <!-- wrist end of the forearm, x [0.24, 0.321] (from inside the body cylinder to the wrist-flex
+         axis): only the part of the section the hand never reaches. The hand folds towards +z, so
+         the lower half is free; above the axis only a low cap is. A cylinder r 0.03 whose axis is
+         0.023 below the forearm axis: its bottom is flush with the body cylinder (z -0.053), its
+         top 7 mm above the axis. Together with the box below it closes the hole between the body
+         cylinder and the wrist-flex cylinder, through which a 12 mm ring tube used to pass. Both
+         stay >= 2.9 mm from the palm and fingers over every wrist roll, gripper opening and wrist
+         flex that the body cylinder allows (models/pr2/README.md) -->
+    <visual>
+      <origin xyz="0.2805 0 -0.023" rpy="0 1.5707963267949 0"/>
+      <geometry><cylinder radius="0.03" length="0.081"/></geometry>
+      <material name="pr2_white"/>
+    </visual>
+    <collision name="l_forearm_link_wrist_collision">
+      <origin xyz="0.2805 0 -0.023" rpy="0 1.5707963267949 0"/>
+      <geometry><cylinder radius="0.03" length="0.081"/></geometry>
+    </collision>
+    <!-- ... and its sides: a box y +-0.045, z [-0.028, -0.002] (corners on the r 0.053 section).
+         Its top is 2 mm below the axis: the palm passes just above it at oblique wrist rolls -->
+    <visual>
+      <origin xyz="0.2805 0 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.081 0.09 0.026"/></geometry>
+      <material name="pr2_white"/>
+    </visual>
+    <collision name="l_forearm_link_wrist_sides_collision">
+      <origin xyz="0.2805 0 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.081 0.09 0.026"/></geometry>
     </collision>
   </link>
 

@@ -91,7 +91,11 @@
                       <body name="r_forearm_link">
                         <inertial pos="0.18791 -0.00017 -0.00912" mass="2.57968" fullinertia="0.00364857222 0.01507736897 0.01659310749 5.215877e-05 0.00071534842 -1.31077e-05"/>
                         <geom name="r_forearm_link_collision" class="pr2_collision" type="cylinder" size="0.053 0.055" pos="0.195 0 0" quat="0.707106781187 0 0.707106781187 0"/>
+                        <geom name="r_forearm_link_wrist_collision" class="pr2_collision" type="cylinder" size="0.03 0.0405" pos="0.2805 0 -0.023" quat="0.707106781187 0 0.707106781187 0"/>
+                        <geom name="r_forearm_link_wrist_sides_collision" class="pr2_collision" type="box" size="0.0405 0.045 0.013" pos="0.2805 0 -0.015"/>
                         <geom class="pr2_visual" type="cylinder" size="0.053 0.055" pos="0.195 0 0" quat="0.707106781187 0 0.707106781187 0" material="pr2_white"/>
+                        <geom class="pr2_visual" type="cylinder" size="0.03 0.0405" pos="0.2805 0 -0.023" quat="0.707106781187 0 0.707106781187 0" material="pr2_white"/>
+                        <geom class="pr2_visual" type="box" size="0.0405 0.045 0.013" pos="0.2805 0 -0.015" material="pr2_white"/>
                         <body name="r_wrist_flex_link" pos="0.321 0 0">
                           <inertial pos="-0.00157 0 -0.00075" mass="0.61402" fullinertia="0.00065165722 0.00019824443 0.00064450498 2.8864e-07 3.03477e-06 -2.2645e-07"/>
                           <joint name="r_wrist_flex_joint" type="hinge" axis="0 1 0" range="-2.18 0" damping="0.1" armature="0.01"/>
@@ -176,7 +180,11 @@
                       <body name="l_forearm_link">
                         <inertial pos="0.18791 -0.00017 -0.00912" mass="2.57968" fullinertia="0.00364857222 0.01507736897 0.01659310749 5.215877e-05 0.00071534842 -1.31077e-05"/>
                         <geom name="l_forearm_link_collision" class="pr2_collision" type="cylinder" size="0.053 0.055" pos="0.195 0 0" quat="0.707106781187 0 0.707106781187 0"/>
+                        <geom name="l_forearm_link_wrist_collision" class="pr2_collision" type="cylinder" size="0.03 0.0405" pos="0.2805 0 -0.023" quat="0.707106781187 0 0.707106781187 0"/>
+                        <geom name="l_forearm_link_wrist_sides_collision" class="pr2_collision" type="box" size="0.0405 0.045 0.013" pos="0.2805 0 -0.015"/>
                         <geom class="pr2_visual" type="cylinder" size="0.053 0.055" pos="0.195 0 0" quat="0.707106781187 0 0.707106781187 0" material="pr2_white"/>
+                        <geom class="pr2_visual" type="cylinder" size="0.03 0.0405" pos="0.2805 0 -0.023" quat="0.707106781187 0 0.707106781187 0" material="pr2_white"/>
+                        <geom class="pr2_visual" type="box" size="0.0405 0.045 0.013" pos="0.2805 0 -0.015" material="pr2_white"/>
                         <body name="l_wrist_flex_link" pos="0.321 0 0">
                           <inertial pos="-0.00157 0 -0.00075" mass="0.61402" fullinertia="0.00065165722 0.00019824443 0.00064450498 2.8864e-07 3.03477e-06 -2.2645e-07"/>
                           <joint name="l_wrist_flex_joint" type="hinge" axis="0 1 0" range="-2.18 0" damping="0.1" armature="0.01"/>
