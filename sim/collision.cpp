@@ -131,11 +131,14 @@ std::vector<int> subtreeBodies(const mjModel* m, int root) {
 CollisionChecker::CollisionChecker(const mjModel* m, CheckerOptions options)
     : model_(m), options_(options) {
   installMujocoHandlers();
-  if (options_.clearance > 0) {
-    ownedCopy_.reset(mj_copyModel(nullptr, m));
-    for (int g = 0; g < ownedCopy_->ngeom; ++g) ownedCopy_->geom_margin[g] += options_.clearance;
-    model_ = ownedCopy_.get();
-  }
+  // Always a private copy: its geom margins carry the clearance, and its mjData need no
+  // dynamics stack. The scene's automatic nstack is 44 MB, which mj_makeData zeroes for every
+  // pooled mjData (~25 ms each, a tenth of a CenterHook solve); kinematics and collision need
+  // a few kB of it.
+  ownedCopy_.reset(mj_copyModel(nullptr, m));
+  for (int g = 0; g < ownedCopy_->ngeom; ++g) ownedCopy_->geom_margin[g] += options_.clearance;
+  ownedCopy_->nstack = std::min(ownedCopy_->nstack, kCheckerStack);
+  model_ = ownedCopy_.get();
 }
 
 CollisionChecker::~CollisionChecker() = default;

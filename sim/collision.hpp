@@ -59,7 +59,10 @@ class CollisionChecker {
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
+  // The checker's own copy of the model: geom margins grown by the clearance and a stack of
+  // kCheckerStack, enough for mj_kinematics / mj_collision / mj_jacSite, not for mj_step.
   const mjModel* model() const { return model_; }
+  static constexpr int kCheckerStack = 1 << 17;  // mjtNum values (1 MB)
 
   // Full qpos (m->nq values).
   CheckResult check(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
@@ -78,7 +81,7 @@ class CollisionChecker {
   DataPtr acquire() const;
   void release(DataPtr d) const;
 
-  ModelPtr ownedCopy_;  // set when clearance > 0
+  ModelPtr ownedCopy_;  // margins + clearance, small stack (model_ points here)
   const mjModel* model_;
   CheckerOptions options_;
   mutable std::mutex poolMutex_;

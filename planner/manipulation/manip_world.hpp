@@ -33,6 +33,9 @@ class ManipWorld {
   const std::vector<Grasp>& grasps() const { return grasps_; }
   const sim::Pose& cardPose() const { return card_; }
   const std::vector<double>& homeQpos() const { return home_; }
+  // An mjData for kinematics and IK scratch work on model(): made on the follow checker's copy
+  // (same structure, 1 MB stack instead of the scene's 44 MB, which mj_makeData would zero).
+  sim::DataPtr scratchData() const { return sim::makeData(follow_->model()); }
 
   // Follow checks: everything at 0.5 mm clearance except the holding gripper(s) and the ring.
   sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Side> holder, bool bothHold = false) const;

@@ -103,8 +103,8 @@ class Search {
  public:
   Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o, ob::PlannerTerminationCondition ptc,
          SolveResult& stats)
-      : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(sim::makeData(w.model())) {
-    for (int t = 1; t < kWorkers; ++t) workerData_.push_back(sim::makeData(w.model()));
+      : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(w.scratchData()) {
+    for (int t = 1; t < kWorkers; ++t) workerData_.push_back(w.scratchData());
     for (Side s : {Side::Right, Side::Left}) {
       rest_[static_cast<int>(s)] = w.robot().keyArm("side", s);
       tucked_[static_cast<int>(s)] = w.robot().keyArm("tucked", s);
