@@ -1,7 +1,7 @@
 // `tangle render DIR [--size WxH] [--fps N] [--camera NAME]`: re-run a solved plan through the
 // physics (DIR/plan.json on DIR/scene.xml) and film it: DIR/frames/frame_NNNNN.png,
-// DIR/video.mp4 and the verdict DIR/execution.json. Exit 0 when the video was written (the
-// verdict is printed and stored; `tangle execute` is the command that judges).
+// DIR/video.mp4 and the verdict DIR/execution.json. The video is written either way; exit 1
+// when the verdict fails (a failed run is worth watching, but it is still a failure).
 // `tangle execute DIR`: the same physics without rendering; writes DIR/execution.json and exits
 // 1 when the verdict fails.
 #include <nlohmann/json.hpp>
@@ -125,13 +125,14 @@ int runRender(const RenderArgs& a) {
   const std::string out = (fs::path(a.dir) / "execution.json").string();
   writeJson(out, r.toJson());
   printVerdict(r, out);
-  const double total = sink.renderSeconds() + sink.pngSeconds() + sink.encodeSeconds();
-  std::printf("%d frames %dx%d at %g fps -> %s, %s/frame_*.png (render %.1f ms, png %.1f ms, encode %.1f ms per "
-              "frame; %.1f frames/s)\n",
-              sink.frames(), ro.width, ro.height, a.fps, ro.videoPath.c_str(), ro.framesDir.c_str(),
-              1e3 * sink.renderSeconds() / std::max(1, sink.frames()),
-              1e3 * sink.pngSeconds() / std::max(1, sink.frames()),
-              1e3 * sink.encodeSeconds() / std::max(1, sink.frames()), total > 0 ? sink.frames() / total : 0.0);
+  // PNG and video writing run on the sink's writer thread, overlapping the rendering, so the
+  // throughput is frames over the wall time of the whole filmed run (physics included).
+  const int n = std::max(1, sink.frames());
+  std::printf("%d frames %dx%d at %g fps -> %s, %s/frame_*.png in %.1f s, %.1f frames/s (per frame: render %.1f ms; "
+              "writer thread png %.1f ms, encode %.1f ms; waited for the writer %.1f ms)\n",
+              sink.frames(), ro.width, ro.height, a.fps, ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(),
+              sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0, 1e3 * sink.renderSeconds() / n,
+              1e3 * sink.pngSeconds() / n, 1e3 * sink.encodeSeconds() / n, 1e3 * sink.waitSeconds() / n);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
 }
 

@@ -6,8 +6,10 @@
 
 namespace tangle::render {
 
-// Writes `img` (rows top-to-bottom) as an 8-bit RGB PNG. Throws InputError(path, "", reason)
-// if the image is malformed or the file cannot be written.
+// Writes `img` (rows top-to-bottom) as an 8-bit RGB PNG, compressed for speed (libpng's
+// PNG_IMAGE_FLAG_FAST: no row filters, zlib level 3; lossless like any PNG). Throws
+// InputError(path, "", reason) if the image is malformed or the file cannot be written.
+// Thread-safe (no shared state): RenderSink calls it from its writer thread.
 void writePng(const std::string& path, const Image& img);
 
 // Reads any PNG as 8-bit RGB (alpha composited onto black, palettes expanded). Throws

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -142,36 +143,113 @@ RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   tty_ = ::isatty(STDERR_FILENO) == 1;
   if (!o_.framesDir.empty()) std::filesystem::create_directories(o_.framesDir);
   if (!o_.videoPath.empty()) video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps);
+  // Frames waiting for the writer: enough to ride out a slow PNG, at most 64 MB of pixels.
+  constexpr size_t kMaxQueuedBytes = size_t{64} << 20;
+  const size_t frameBytes = static_cast<size_t>(o_.width) * static_cast<size_t>(o_.height) * 3;
+  maxQueued_ = std::clamp<size_t>(kMaxQueuedBytes / std::max<size_t>(frameBytes, 1), 1, 4);
+  if (!o_.framesDir.empty() || video_) writer_ = std::thread([this] { writerLoop(); });
   start_ = now();
 }
 
-RenderSink::~RenderSink() = default;
+RenderSink::~RenderSink() { stopWriter(/*drain=*/false); }
+
+void RenderSink::stopWriter(bool drain) {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    if (!drain) drop_ = true;
+  }
+  wake_.notify_all();
+  writer_.join();
+}
+
+void RenderSink::rethrowWriterError() {
+  std::exception_ptr e;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    e = error_;
+  }
+  if (e) std::rethrow_exception(e);
+}
+
+void RenderSink::writerLoop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return !queue_.empty() || stop_; });
+      if (drop_ || error_ || queue_.empty()) return;  // stop_ with nothing left (or an abort)
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    wake_.notify_all();  // room in the queue
+    try {
+      write(job);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      queue_.clear();
+      wake_.notify_all();
+      return;
+    }
+  }
+}
+
+void RenderSink::write(const Job& job) {
+  double t0 = now(), png = 0, encode = 0;
+  if (!o_.framesDir.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
+    writePng((std::filesystem::path(o_.framesDir) / name).string(), job.img);
+    const double t1 = now();
+    png = t1 - t0;
+    t0 = t1;
+  }
+  if (video_) {
+    video_->write(job.img);
+    encode = now() - t0;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  pngSeconds_ += png;
+  encodeSeconds_ += encode;
+}
+
+double RenderSink::pngSeconds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pngSeconds_;
+}
+
+double RenderSink::encodeSeconds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return encodeSeconds_;
+}
 
 void RenderSink::frame(const sim::FrameInfo& info) {
+  rethrowWriterError();
   if (!renderer_) {
     model_ = info.m;
     renderer_ = std::make_unique<OffscreenRenderer>(info.m, o_.width, o_.height, o_.where);
   } else if (info.m != model_) {
     throw std::logic_error("RenderSink: frames of two different models");
   }
-  double t0 = now();
+  const double t0 = now();
+  if (firstFrame_ < 0) firstFrame_ = t0;
   // The renderer's overlay font is fixed (150 % scale, ~25 px a line): below 240 px of height
   // four lines would cover the picture, so small previews go without.
-  const Image img = renderer_->render(info.d, o_.camera,
-                                      o_.height >= kMinOverlayHeight ? overlayLines(info) : std::vector<std::string>{});
-  double t1 = now();
+  Image img = renderer_->render(info.d, o_.camera,
+                                o_.height >= kMinOverlayHeight ? overlayLines(info) : std::vector<std::string>{});
+  const double t1 = now();
   renderSeconds_ += t1 - t0;
-  if (!o_.framesDir.empty()) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", info.frameIndex);
-    writePng((std::filesystem::path(o_.framesDir) / name).string(), img);
-    t0 = now();
-    pngSeconds_ += t0 - t1;
-    t1 = t0;
-  }
-  if (video_) {
-    video_->write(img);
-    encodeSeconds_ += now() - t1;
+  if (writer_.joinable()) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return queue_.size() < maxQueued_ || error_; });
+      if (!error_) queue_.push_back(Job{std::move(img), info.frameIndex});
+    }
+    wake_.notify_all();
+    waitSeconds_ += now() - t1;
+    rethrowWriterError();
   }
   ++frames_;
   if (o_.progress) progress(info, false);
@@ -199,11 +277,15 @@ void RenderSink::progress(const sim::FrameInfo& info, bool last) {
 }
 
 void RenderSink::finish() {
+  stopWriter(/*drain=*/true);  // every queued frame written (or the writer's error kept)
+  rethrowWriterError();
   if (video_) {
     const double t0 = now();
     video_->close();
+    std::lock_guard<std::mutex> lock(mutex_);
     encodeSeconds_ += now() - t0;
   }
+  if (firstFrame_ >= 0) wallSeconds_ = now() - firstFrame_;
   if (o_.progress && tty_ && frames_ > 0) std::fputc('\n', stderr);
 }
 

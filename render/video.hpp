@@ -1,9 +1,14 @@
 #pragma once
 // Video output: raw RGB frames piped to ffmpeg (H.264 MP4), and a FrameSink that renders an
 // executor run (sim/executor.hpp) to DIR/frames/frame_NNNNN.png and a video.
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/renderer.hpp"
@@ -62,31 +67,60 @@ std::vector<std::string> overlayLines(const sim::FrameInfo& info);
 // Renders every frame it is given with one OffscreenRenderer (created on the first frame, on
 // the calling thread) and writes the PNG and/or the video frame. The overlay is drawn on frames
 // at least 240 px tall (the renderer's font is fixed; on smaller ones it would hide the scene).
+//
+// Threads: rendering stays on the calling thread (the GL rule, renderer.hpp). Writing a frame
+// (PNG encoding, the pipe to ffmpeg) is done by one writer thread, in frame order, while the
+// calling thread renders the next frames; at most a few frames (<= 64 MB) wait for it, then
+// frame() blocks. An error of the writer (a PNG that cannot be written, ffmpeg gone) is thrown
+// by the next frame() or by finish(), with its original type.
 class RenderSink : public sim::FrameSink {
  public:
   explicit RenderSink(RenderSinkOptions options);
-  ~RenderSink() override;
+  ~RenderSink() override;  // stops the writer (dropping unwritten frames) if finish() was not called
 
   void frame(const sim::FrameInfo& info) override;
-  void finish() override;  // closes the video (throws if ffmpeg failed)
+  void finish() override;  // writes the remaining frames, closes the video (throws if ffmpeg failed)
 
   int frames() const { return frames_; }
+  // Seconds, summed over frames. renderSeconds: the calling thread in the renderer; png and
+  // encode: the writer thread (they overlap rendering); waitSeconds: the calling thread blocked
+  // on a full queue; wallSeconds: from the first frame to the end of finish() (physics included).
   double renderSeconds() const { return renderSeconds_; }
-  double pngSeconds() const { return pngSeconds_; }
-  double encodeSeconds() const { return encodeSeconds_; }
+  double pngSeconds() const;     // (may be read while the writer runs)
+  double encodeSeconds() const;
+  double waitSeconds() const { return waitSeconds_; }
+  double wallSeconds() const { return wallSeconds_; }
 
  private:
+  struct Job {
+    Image img;
+    int index = 0;
+  };
   void progress(const sim::FrameInfo& info, bool last);
+  void writerLoop();
+  void write(const Job& job);  // on the writer thread
+  void stopWriter(bool drain);
+  void rethrowWriterError();
 
   RenderSinkOptions o_;
   std::unique_ptr<OffscreenRenderer> renderer_;
   const mjModel* model_ = nullptr;
   std::unique_ptr<VideoWriter> video_;
   int frames_ = 0;
-  double renderSeconds_ = 0, pngSeconds_ = 0, encodeSeconds_ = 0;
+  double renderSeconds_ = 0, pngSeconds_ = 0, encodeSeconds_ = 0, waitSeconds_ = 0, wallSeconds_ = 0;
+  double firstFrame_ = -1;
   bool tty_ = false;
   int lastPercent_ = -1;
   double start_ = 0, lastDraw_ = -1;
+
+  // The writer thread, its queue and pngSeconds_ / encodeSeconds_ (guarded by mutex_).
+  std::thread writer_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;     // writer: a job or stop; frame(): room in the queue
+  std::deque<Job> queue_;
+  size_t maxQueued_ = 1;
+  bool stop_ = false, drop_ = false;
+  std::exception_ptr error_;
 };
 
 }  // namespace tangle::render
