@@ -15,7 +15,9 @@
 #include <string>
 
 #include "apps/commands.hpp"
+#include "planner/scenario.hpp"
 #include "render/video.hpp"
+#include "planner/scenario.hpp"
 #include "sim/error.hpp"
 #include "sim/executor.hpp"
 #include "sim/plan.hpp"
@@ -107,8 +109,24 @@ int runRender(const RenderArgs& a) {
   ro.height = size->second;
   ro.fps = a.fps;
   ro.where = l.scene;
+  // --camera, else the scenario's camera, else the scene's close-up camera if it has one, else
+  // the free default.
   std::string camera = a.camera;
-  if (camera.empty()) {  // the scene's close-up camera if it has one, else the free default
+  if (camera.empty() && !l.plan.scenario.empty()) {
+    if (fs::is_regular_file(l.plan.scenario)) {
+      const planner::Scenario s = planner::loadScenario(l.plan.scenario);
+      if (!s.camera.empty()) {
+        sim::ModelPtr m = sim::loadModel(l.scene);
+        if (mj_name2id(m.get(), mjOBJ_CAMERA, s.camera.c_str()) < 0)
+          throw InputError(s.path, "camera", "the scene has no camera named '" + s.camera + "'");
+        camera = s.camera;
+      }
+    } else {
+      std::fprintf(stderr, "tangle: scenario '%s' of the plan not found from here; default camera\n",
+                   l.plan.scenario.c_str());
+    }
+  }
+  if (camera.empty()) {
     sim::ModelPtr m = sim::loadModel(l.scene);
     if (mj_name2id(m.get(), mjOBJ_CAMERA, "card_close") >= 0) camera = "card_close";
   }

@@ -138,6 +138,7 @@ Scenario readScenario(const std::string& path, const YAML::Node& root) {
   else if (problem == "CenterHook") s.problem = Problem::CenterHook;
   else throw InputError(path, "problem", "unknown problem '" + problem + "' (TakeOut, FlipReinsert, ChangeHole, CenterHook)");
   if (root["description"]) s.description = r.str(root["description"], "description");
+  if (root["camera"]) s.camera = r.str(root["camera"], "camera");
   s.sceneModel = r.file(r.need(root, "scene_model", "scene_model"), "scene_model");
   s.objectModel = r.file(r.need(root, "object_model", "object_model"), "object_model");
   s.roadmap = r.file(r.need(root, "roadmap", "roadmap"), "roadmap");

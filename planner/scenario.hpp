@@ -35,6 +35,7 @@ struct Scenario {
   double resolution = 0.001;   // m of ring-point travel per collision check
   double timeLimit = 30;       // s, whole solve
   std::vector<Obstacle> obstacles;
+  std::string camera;          // scene camera for videos; empty: the renderer's default
 };
 
 // Reads and checks a scenario; every problem is InputError(path, field, reason).

@@ -300,6 +300,8 @@ std::vector<Case> allCases() {
       {"CliSeedNotANumber", {"ring", "@F/scen_ok_reference.yaml", "--out", "@T/out", "--seed", "abc"}, 2, {"command line", "--seed", "abc"}},
       {"CliTimeLimitNegative", {"ring", "@F/scen_ok_reference.yaml", "--out", "@T/out", "--time-limit", "-1"}, 2, {"command line", "--time-limit"}},
       {"CliTimeLimitZero", {"ring", "@F/scen_ok_reference.yaml", "--out", "@T/out", "--time-limit", "0"}, 2, {"command line", "--time-limit"}},
+      {"SolveUnknownCamera", {"solve", "@F/scen_unknown_camera.yaml", "--out", "@T/out"}, 2,
+       {"scen_unknown_camera.yaml", "camera", "no camera named 'no_such_camera'"}},
       {"CliGrowTimeNegative", {"roadmap", "grow", "@T/roadmap.yaml", "--start", "0,0.3,0", "--goal", "0,0.35,0", "--time", "-1"}, 2,
        {"command line", "--time", "positive"}},
       {"RoadmapInitExisting", {"roadmap", "init", "@T/roadmap.yaml"}, 2, {"roadmap.yaml", "already exists"}},

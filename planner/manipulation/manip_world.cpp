@@ -15,6 +15,8 @@ ManipWorld::ManipWorld(const Scenario& s, const std::string& savedXml) {
     model_ = sim::loadModelWithExtras(s.sceneModel, obstacleXml(s, card), s.path);
   }
   puzzle_ = sim::Puzzle::find(model_.get(), s.sceneModel);
+  if (!s.camera.empty() && mj_name2id(model_.get(), mjOBJ_CAMERA, s.camera.c_str()) < 0)
+    throw InputError(s.path, "camera", "the scene has no camera named '" + s.camera + "'");
   if (s.hasCardPose)
     s.cardPose.toMujoco(model_->body_pos + 3 * puzzle_.cardBody, model_->body_quat + 4 * puzzle_.cardBody);
   card_ = puzzle_.cardPose(model_.get());
