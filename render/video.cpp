@@ -131,7 +131,14 @@ void VideoWriter::close() {
 }
 
 std::vector<std::string> overlayLines(const sim::FrameInfo& info) {
-  std::string phase = info.phase == "handoff" ? "hand-off" : info.phase;
+  // A free gripper approaching or closing, or a holder opening, while the other gripper holds
+  // the ring is a hand-off; the plan's samples name only the step.
+  const bool held = info.holder != sim::Holder::None;
+  std::string phase = info.phase;
+  if (phase == "handoff")
+    phase = "hand-off";
+  else if (held && (phase == "approach" || phase == "grasp" || phase == "release"))
+    phase = "hand-off: " + phase;
   if (info.holder != sim::Holder::None) phase += " (held: " + sim::holderName(info.holder) + ")";
   char t[64];
   std::snprintf(t, sizeof t, "t = %.2f s", info.time);

@@ -199,6 +199,21 @@ TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
   EXPECT_EQ(lines[1], "t = 3.26 s");
   EXPECT_EQ(lines[2], "phase: hand-off (held: both)");
   EXPECT_EQ(lines[3], "grasps: 2");
+  // A hand-off's steps while the other gripper holds; the first approach (ring on its fixture)
+  // and the final release (nobody holds any more) are not hand-offs.
+  f.phase = "approach";
+  f.holder = tangle::sim::Holder::Right;
+  EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: hand-off: approach (held: right)");
+  f.phase = "release";
+  f.holder = tangle::sim::Holder::Left;
+  EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: hand-off: release (held: left)");
+  f.holder = tangle::sim::Holder::None;
+  EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: release");
+  f.phase = "approach";
+  EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: approach");
+  f.phase = "retreat";
+  f.holder = tangle::sim::Holder::Right;
+  EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: retreat (held: right)");
 }
 
 TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
