@@ -11,7 +11,8 @@ mkdir -p out
 "$bin/tangle" check models/scene.xml
 "$bin/tangle" roadmap info scenarios/roadmaps/ring_card.yaml --verify
 "$bin/tangle" snapshot models/scene.xml out/scene.png --key home --camera overview --size 1280x720
-"$bin/tangle-bench" --problems all --runs 3 --strategy lazy --jobs 2 --execute --out out/bench
+# One solve at a time: a solve uses both cores itself, so two at once would time contention.
+"$bin/tangle-bench" --problems all --runs 3 --strategy lazy --jobs 1 --execute --out out/bench
 "$bin/tangle" solve scenarios/takeout.yaml --seed 1 --out out/takeout
 "$bin/tangle" render out/takeout --size 640x480
 echo "table: out/bench/table.md   video: out/takeout/video.mp4"
