@@ -47,13 +47,8 @@ inline bool isUrdfModel(const std::string& path) {
 // same messages. Throws InputError(path, ...).
 inline void validateUrdf(const std::string& path) {
   const urdf::ModelInterfaceSharedPtr model = modelgen::loadUrdfFile(path);
-  for (const auto& [name, joint] : model->joints_) {  // by name: the first bad one is stable
-    if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::PRISMATIC) continue;
-    const std::string field = "joint '" + name + "'";
-    if (!joint->limits) throw InputError(path, field, "missing <limit>");
-    if (!(joint->limits->lower <= joint->limits->upper))
-      throw InputError(path, field, "lower limit above upper limit");
-  }
+  for (const auto& [name, joint] : model->joints_)  // by name: the first bad one is stable
+    modelgen::requireJointLimits(*joint, path);
 }
 
 // sim::loadModel, after validateUrdf when the file is a URDF.

@@ -288,9 +288,7 @@ void emitBody(Writer& w, const Tree& t, const Urdf2MjcfOptions& o, int id, int d
     s += attr("type", j.type == urdf::Joint::PRISMATIC ? "slide" : "hinge");
     s += attr("axis", nums({j.axis.x, j.axis.y, j.axis.z}));
     if (j.type != urdf::Joint::CONTINUOUS) {
-      if (!j.limits) throw InputError(t.where, "joint '" + j.name + "'", "missing <limit>");
-      if (!(j.limits->lower <= j.limits->upper))
-        throw InputError(t.where, "joint '" + j.name + "'", "lower limit above upper limit");
+      requireJointLimits(j, t.where);
       s += attr("range", nums({j.limits->lower, j.limits->upper}));
     }
     if (j.dynamics && j.dynamics->damping > 0) s += attr("damping", num(j.dynamics->damping));

@@ -69,6 +69,13 @@ urdf::ModelInterfaceSharedPtr loadUrdfFile(const std::string& path) {
   return parseUrdf(readTextFile(path), path);
 }
 
+void requireJointLimits(const urdf::Joint& j, const std::string& where) {
+  if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::PRISMATIC) return;
+  if (!j.limits) throw InputError(where, "joint '" + j.name + "'", "missing <limit>");
+  if (!(j.limits->lower <= j.limits->upper))
+    throw InputError(where, "joint '" + j.name + "'", "lower limit above upper limit");
+}
+
 UrdfChain::UrdfChain(const urdf::ModelInterface& model, const std::string& base,
                      const std::string& tip, const std::string& where) {
   build(model, base, tip, where);

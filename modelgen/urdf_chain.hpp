@@ -18,6 +18,10 @@ std::string readTextFile(const std::string& path);
 urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& text, const std::string& where);
 urdf::ModelInterfaceSharedPtr loadUrdfFile(const std::string& path);
 
+// A revolute or prismatic joint needs <limit> with lower <= upper (urdf2mjcf writes it as the
+// joint's range); InputError(where, "joint 'NAME'", reason) otherwise. Other types pass.
+void requireJointLimits(const urdf::Joint& j, const std::string& where);
+
 class UrdfChain {
  public:
   // The chain from `base` to `tip` (base must be an ancestor of tip, or equal to it).
