@@ -8,20 +8,15 @@
 
 #include "planner/arm/robot.hpp"
 #include "planner/grasp/ik.hpp"
+#include "tests/scene_robot_fixture.hpp"
 #include "sim/world.hpp"
 
 using namespace tangle;
 
 namespace {
 
-class ArmChainTest : public ::testing::Test {
+class ArmChainTest : public testutil::SceneRobotTest {
  protected:
-  void SetUp() override {
-    sim::installMujocoHandlers();
-    model_ = sim::loadModel(sim::sourcePath("models/scene.xml"));
-    data_ = sim::makeData(model_.get());
-    robot_ = std::make_unique<planner::Robot>(model_.get(), "models/scene.xml");
-  }
   // Random joint values for every hinge and slide joint of the model, within its range when it
   // has one (so the torso and fingers move too), the rest as qpos0.
   void randomQpos(std::mt19937& rng) {
@@ -35,9 +30,6 @@ class ArmChainTest : public ::testing::Test {
       data_->qpos[m->jnt_qposadr[j]] = lo + (hi - lo) * u(rng);
     }
   }
-  sim::ModelPtr model_;
-  sim::DataPtr data_;
-  std::unique_ptr<planner::Robot> robot_;
 };
 
 TEST_F(ArmChainTest, PoseAndJacobianEqualMujocos) {

@@ -13,18 +13,16 @@
 #include "planner/grasp/ik.hpp"
 #include "sim/puzzle.hpp"
 #include "sim/world.hpp"
+#include "tests/scene_robot_fixture.hpp"
 
 using namespace tangle;
 
 namespace {
 
-class GraspSetTest : public ::testing::Test {
+class GraspSetTest : public testutil::SceneRobotTest {
  protected:
   void SetUp() override {
-    sim::installMujocoHandlers();
-    model_ = sim::loadModel(sim::sourcePath("models/scene.xml"));
-    data_ = sim::makeData(model_.get());
-    robot_ = std::make_unique<planner::Robot>(model_.get(), "models/scene.xml");
+    SceneRobotTest::SetUp();
     puzzle_ = sim::Puzzle::find(model_.get(), "models/scene.xml");
     grasps_ = planner::makeGraspSet(puzzle_.ring);
   }
@@ -65,9 +63,6 @@ class GraspSetTest : public ::testing::Test {
   }
   std::string bodyName(int b) const { return mj_id2name(model_.get(), mjOBJ_BODY, b); }
 
-  sim::ModelPtr model_;
-  sim::DataPtr data_;
-  std::unique_ptr<planner::Robot> robot_;
   sim::Puzzle puzzle_;
   std::vector<planner::Grasp> grasps_;
 };
