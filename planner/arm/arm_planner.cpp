@@ -166,8 +166,7 @@ std::vector<ArmQ> densify(const std::vector<ArmQ>& way) {
 }  // namespace
 
 ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
-                      const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed,
-                      bool simplify) {
+                      const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) {
   ArmPlan out;
   const auto t0 = Clock::now();
   const ArmInfo& arm = w.robot().arm(side);
@@ -205,13 +204,6 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
     }
     out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    if (simplify) {
-      const auto t1 = Clock::now();
-      SeededSimplifier simplifier(si, seed);
-      simplifier.reduceVertices(*path);
-      simplifier.shortcutPath(*path);
-      out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
-    }
     for (size_t i = 0; i < path->getStateCount(); ++i) way.push_back(toArm(path->getState(i)));
   }
   out.waypoints = way;
@@ -227,7 +219,6 @@ ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<doub
   out.ok = true;
   out.waypoints = waypoints;
   if (waypoints.size() > 2) {
-    const auto t1 = Clock::now();
     const ob::SpaceInformationPtr si = armSpace(w, side, state, waypoints.front(), seed);
     og::PathGeometric path(si);
     ob::State* tmp = si->allocState();
@@ -241,7 +232,6 @@ ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<doub
     simplifier.shortcutPath(path);
     out.waypoints.clear();
     for (size_t i = 0; i < path.getStateCount(); ++i) out.waypoints.push_back(toArm(path.getState(i)));
-    out.simplifySeconds = std::chrono::duration<double>(Clock::now() - t1).count();
   }
   out.path = densify(out.waypoints);
   return out;

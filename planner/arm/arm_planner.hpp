@@ -28,18 +28,16 @@ struct ArmPlan {
   std::string why;
   std::vector<ArmQ> path;       // densified: consecutive configurations within kTransitSweepStep and 0.02 rad
   std::vector<ArmQ> waypoints;  // what `path` interpolates (start, planner vertices, goal)
-  double planSeconds = 0, simplifySeconds = 0;
+  double planSeconds = 0;
 };
 
 // Plans `side` from `start` to `goal` with everything else as in `state`. Continuous joints
 // live in a window of +-pi around their start value (every angle has one representative there),
 // so the output is already unwrapped. `seed` seeds this plan's own random stream (and its
-// simplification's): the result depends on it and the scene alone.
-// With `simplify` false the path is RRTConnect's own (for a search that may discard it;
-// simplifyArmMotion later shortens the motions that are kept).
+// simplification's): the result depends on it and the scene alone. The path is RRTConnect's
+// own (the search may discard it); simplifyArmMotion later shortens the motions that are kept.
 ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
-                      const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed,
-                      bool simplify = true);
+                      const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed);
 
 // OMPL's reduceVertices + shortcutPath on a planned motion's waypoints, in the scene of
 // `state` (as planArmMotion saw it), drawing from `seed`'s stream; the result is densified

@@ -457,7 +457,7 @@ class Search {
     if (openAtStart) w_.robot().setFingers(moving, s, Robot::kFingerOpen);
     ++st_.armPlanningCalls;
     const std::uint64_t seed = nextArmSeed();
-    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, seed, false);
+    const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, seed);
     st_.tArmPlanning += p.planSeconds;
     if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, "handoff");
     if (openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, "approach");
@@ -518,7 +518,7 @@ class Search {
                       const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) const {
     std::vector<double> from = state;
     w_.robot().setArm(from, s, back.back());
-    return planArmMotion(w_, s, from, back.back(), rest(s), ptc, seed, false);
+    return planArmMotion(w_, s, from, back.back(), rest(s), ptc, seed);
   }
 
   bool appendRetreat(Track& t, Side s, std::vector<double> state, int holder, const std::vector<ArmQ>& back,
