@@ -2,6 +2,8 @@ add_library(tangle_sim
   world.cpp
   pose.cpp
   collision.cpp
+  broadphase.cpp
+  partial_kinematics.cpp
   topology.cpp
   puzzle.cpp
   plan.cpp

@@ -3,70 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
+#include "sim/broadphase.hpp"
 #include "sim/error.hpp"
+#include "sim/partial_kinematics.hpp"
 
 namespace tangle::sim {
 
 namespace {
-
-// Half-extents of a geom's bounding box in its own frame; false for unbounded geoms (planes).
-bool localExtents(const mjModel* m, int g, double e[3]) {
-  const mjtNum* s = m->geom_size + 3 * g;
-  switch (m->geom_type[g]) {
-    case mjGEOM_BOX:
-    case mjGEOM_ELLIPSOID:
-      e[0] = s[0], e[1] = s[1], e[2] = s[2];
-      return true;
-    case mjGEOM_SPHERE:
-      e[0] = e[1] = e[2] = s[0];
-      return true;
-    case mjGEOM_CAPSULE:
-      e[0] = e[1] = s[0], e[2] = s[1] + s[0];
-      return true;
-    case mjGEOM_CYLINDER:
-      e[0] = e[1] = s[0], e[2] = s[1];
-      return true;
-    default:
-      if (m->geom_rbound[g] <= 0) return false;
-      e[0] = e[1] = e[2] = m->geom_rbound[g];  // meshes: bounding sphere (centred on the geom frame)
-      return true;
-  }
-}
-
-// Are the boxes separated along the axes of box A (columns of Ra)?
-bool separatedOnAxesOf(const mjtNum* Ra, const double ea[3], const mjtNum* Rb, const double eb[3],
-                       const double t[3]) {
-  for (int i = 0; i < 3; ++i) {
-    // axis i of A = column i of the row-major xmat
-    const double ax[3] = {Ra[i], Ra[3 + i], Ra[6 + i]};
-    double proj = 0;
-    for (int j = 0; j < 3; ++j) proj += eb[j] * std::abs(ax[0] * Rb[j] + ax[1] * Rb[3 + j] + ax[2] * Rb[6 + j]);
-    if (std::abs(ax[0] * t[0] + ax[1] * t[1] + ax[2] * t[2]) > ea[i] + proj) return true;
-  }
-  return false;
-}
-
-bool excluded(const mjModel* m, int b1, int b2) {
-  const int s1 = ((b1 + 1) << 16) + b2 + 1, s2 = ((b2 + 1) << 16) + b1 + 1;
-  for (int i = 0; i < m->nexclude; ++i)
-    if (m->exclude_signature[i] == s1 || m->exclude_signature[i] == s2) return true;
-  return false;
-}
-
-// A contact filter replaces MuJoCo's whole geom-pair filter, so its rules must all hold: same
-// rigid body (incl. static-static), parent-child unless disabled, contype/conaffinity here, and
-// <exclude>, which obbPrefilter tests last because its linear scan was a quarter of all planning time.
-bool mujocoFilterRejects(const mjModel* m, int g1, int g2) {
-  const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-  const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
-  if (w1 == w2) return true;
-  if (!(m->opt.disableflags & mjDSBL_FILTERPARENT) && w1 && w2) {
-    const int p1 = m->body_weldid[m->body_parentid[w1]], p2 = m->body_weldid[m->body_parentid[w2]];
-    if (w1 == p2 || w2 == p1) return true;
-  }
-  return !((m->geom_contype[g1] & m->geom_conaffinity[g2]) || (m->geom_contype[g2] & m->geom_conaffinity[g1]));
-}
 
 // The allowance of the check running on this thread. Its pairs would be discarded after the
 // narrow phase anyway, so they are skipped before it: a moving arm's check then computes only the
@@ -79,10 +24,13 @@ struct AllowanceScope {
   const ContactAllowance* previous;
 };
 
+// A contact filter replaces MuJoCo's whole geom-pair filter, so its rules must all hold: same
+// rigid body (incl. static-static), parent-child unless disabled, contype/conaffinity here, and
+// <exclude>, tested last because its linear scan was a quarter of all planning time.
 int obbPrefilter(const mjModel* m, mjData* d, int g1, int g2) {
   if (checkAllowance && checkAllowance->allowed(m->geom_bodyid[g1], m->geom_bodyid[g2])) return 1;
-  if (mujocoFilterRejects(m, g1, g2)) return 1;
-  const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+  if (contactFilterRejects(m, g1, g2)) return 1;
+  const double margin = pairMargin(m, g1, g2);
   const mjtNum* c1 = d->geom_xpos + 3 * g1;
   const mjtNum* c2 = d->geom_xpos + 3 * g2;
   // Bounding spheres first (planes have rbound 0 and skip it): the cheapest rejection.
@@ -92,15 +40,50 @@ int obbPrefilter(const mjModel* m, mjData* d, int g1, int g2) {
     if (dx * dx + dy * dy + dz * dz > r * r) return 1;
   }
   double e1[3], e2[3];
-  if (localExtents(m, g1, e1) && localExtents(m, g2, e2)) {
+  if (geomLocalExtents(m, g1, e1) && geomLocalExtents(m, g2, e2)) {
     for (double& x : e1) x += margin;
     const double t[3] = {c2[0] - c1[0], c2[1] - c1[1], c2[2] - c1[2]};
     const mjtNum* R1 = d->geom_xmat + 9 * g1;
     const mjtNum* R2 = d->geom_xmat + 9 * g2;
     if (separatedOnAxesOf(R1, e1, R2, e2, t) || separatedOnAxesOf(R2, e2, R1, e1, t)) return 1;
   }
-  return m->nexclude && excluded(m, m->geom_bodyid[g1], m->geom_bodyid[g2]) ? 1 : 0;
+  return m->nexclude && bodiesExcluded(m, m->geom_bodyid[g1], m->geom_bodyid[g2]) ? 1 : 0;
 }
+
+// Box growth beyond the margin: covers the round-off of the box corners (a few ulp of 1 m).
+constexpr double kBoxRoundingGuard = 1e-9;
+
+// Models the driver covers: dynamic pairs only, contacts on, no height fields (mj_collision's
+// broad phase treats them like planes, and their bounding radius is not a bound of the field).
+bool driverCovers(const mjModel* m) {
+  if (m->npair > 0 || m->opt.collision == mjCOL_PAIR) return false;
+  if (m->opt.disableflags & (mjDSBL_CONSTRAINT | mjDSBL_CONTACT)) return false;
+  if (m->nconmax <= 0 || m->nbody < 2) return false;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_type[g] == mjGEOM_HFIELD) return false;
+  return true;
+}
+
+// Offending contacts, in the order they are offered, as CheckResult reports them.
+struct Tally {
+  explicit Tally(const CheckerOptions& o) : clearance(o.clearance), limit(o.clearance - o.tolerance) {}
+  // With a clearance the margin reports contacts up to `clearance` apart; anything closer than
+  // clearance - tolerance offends. Without one, any overlap deeper than tolerance offends.
+  bool add(double dist, int g1, int g2) {
+    if (dist >= limit) return false;
+    ++r.offending;
+    const double depth = clearance - dist;
+    if (r.valid || depth > r.depth) {
+      r.depth = depth;
+      r.geom1 = g1;
+      r.geom2 = g2;
+    }
+    r.valid = false;
+    return true;
+  }
+  double clearance, limit;
+  CheckResult r;
+};
 
 }  // namespace
 
@@ -128,6 +111,27 @@ std::vector<int> subtreeBodies(const mjModel* m, int root) {
   return out;
 }
 
+struct CollisionChecker::Scratch {
+  struct Contact {
+    double dist;
+    int geom1, geom2;
+  };
+  struct BodyPairContacts {
+    std::vector<Contact> contacts;
+    bool dirty = false;   // a body moved since they were computed (or they were cut short)
+    bool listed = false;  // in withContacts
+  };
+  DataPtr data;
+  PartialKinematics::State kinematics;
+  std::vector<Aabb> geomBox, bodyBox;   // world boxes, grown by the margins
+  std::vector<BodyPairContacts> pairs;  // per CandidatePairs::bodyPairs entry
+  std::vector<int> dirty;               // the dirty pairs
+  std::vector<int> withContacts;        // pairs with contacts, sorted (MuJoCo's order)
+  std::vector<mjContact> narrow;        // one narrow-phase call's output
+};
+
+void CollisionChecker::ScratchDeleter::operator()(Scratch* s) const { delete s; }
+
 CollisionChecker::CollisionChecker(const mjModel* m, CheckerOptions options)
     : model_(m), options_(options) {
   installMujocoHandlers();
@@ -139,75 +143,292 @@ CollisionChecker::CollisionChecker(const mjModel* m, CheckerOptions options)
   for (int g = 0; g < ownedCopy_->ngeom; ++g) ownedCopy_->geom_margin[g] += options_.clearance;
   ownedCopy_->nstack = std::min(ownedCopy_->nstack, kCheckerStack);
   model_ = ownedCopy_.get();
+  if (!driverCovers(model_)) return;
+
+  const mjModel* c = model_;
+  pairs_ = std::make_unique<const CandidatePairs>(c);
+  kinematics_ = std::make_unique<const PartialKinematics>(c);
+  geomBounded_.assign(static_cast<size_t>(c->ngeom), 0);
+  geomExtents_.assign(static_cast<size_t>(c->ngeom), {0, 0, 0});
+  geomGrow_.assign(static_cast<size_t>(c->ngeom), 0);
+  bodyBounded_.assign(static_cast<size_t>(c->nbody), 0);
+  for (int g = 0; g < c->ngeom; ++g) {
+    geomBounded_[g] = geomLocalExtents(c, g, geomExtents_[g].data());
+    const double margin = (c->opt.enableflags & mjENBL_OVERRIDE) ? c->opt.o_margin : c->geom_margin[g];
+    geomGrow_[g] = std::max(0.0, margin) + kBoxRoundingGuard;
+  }
+  bodyPairsOf_.resize(static_cast<size_t>(c->nbody));
+  for (size_t i = 0; i < pairs_->bodyPairs.size(); ++i) {
+    bodyPairsOf_[pairs_->bodyPairs[i].b1].push_back(static_cast<int>(i));
+    bodyPairsOf_[pairs_->bodyPairs[i].b2].push_back(static_cast<int>(i));
+  }
+  for (int b = 0; b < c->nbody; ++b) {
+    const std::vector<int>& geoms = kinematics_->collidableGeoms(b);
+    bodyBounded_[b] = !geoms.empty() && std::all_of(geoms.begin(), geoms.end(), [&](int g) { return geomBounded_[g] != 0; });
+  }
 }
 
 CollisionChecker::~CollisionChecker() = default;
 
-DataPtr CollisionChecker::acquire() const {
+CollisionChecker::ScratchPtr CollisionChecker::acquire() const {
   {
     std::lock_guard<std::mutex> lock(poolMutex_);
     if (!pool_.empty()) {
-      DataPtr d = std::move(pool_.back());
+      ScratchPtr s = std::move(pool_.back());
       pool_.pop_back();
-      return d;
+      return s;
     }
   }
-  return makeData(model_);
+  ScratchPtr s(new Scratch);
+  s->data = makeData(model_);
+  if (pairs_) {
+    s->geomBox.resize(static_cast<size_t>(model_->ngeom));
+    s->bodyBox.resize(static_cast<size_t>(model_->nbody));
+    s->pairs.resize(pairs_->bodyPairs.size());  // clean and empty: the first update dirties all
+    s->narrow.resize(mjMAXCONPAIR);
+  }
+  return s;
 }
 
-void CollisionChecker::release(DataPtr d) const {
+void CollisionChecker::release(ScratchPtr s) const {
   std::lock_guard<std::mutex> lock(poolMutex_);
-  pool_.push_back(std::move(d));
+  pool_.push_back(std::move(s));
 }
 
-CheckResult CollisionChecker::check(std::span<const double> qpos,
-                                    const ContactAllowance* allowance) const {
+template <class SetState>
+CheckResult CollisionChecker::run(const SetState& setState, const ContactAllowance* allowance, bool firstOnly) const {
+  ScratchPtr s = acquire();
+  try {
+    setState(s->data.get());
+    const CheckResult r = pairs_ ? runDriver(*s, allowance, firstOnly) : runMujoco(*s, allowance);
+    release(std::move(s));
+    return r;
+  } catch (const ContactBufferFull&) {
+    release(std::move(s));  // the driver finished its state: the scratch stays consistent
+    throw;
+  } catch (...) {
+    s->kinematics.reset();  // whatever was half done, the next check recomputes everything
+    release(std::move(s));
+    throw;
+  }
+}
+
+CheckResult CollisionChecker::check(std::span<const double> qpos, const ContactAllowance* allowance) const {
   if (static_cast<int>(qpos.size()) != model_->nq)
     throw std::invalid_argument("CollisionChecker::check: qpos has " + std::to_string(qpos.size()) +
                                 " values, the model has nq = " + std::to_string(model_->nq));
-  return check([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance);
+  return run([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance, false);
+}
+
+bool CollisionChecker::isValid(std::span<const double> qpos, const ContactAllowance* allowance) const {
+  if (static_cast<int>(qpos.size()) != model_->nq)
+    throw std::invalid_argument("CollisionChecker::isValid: qpos has " + std::to_string(qpos.size()) +
+                                " values, the model has nq = " + std::to_string(model_->nq));
+  return run([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance, true).valid;
 }
 
 CheckResult CollisionChecker::check(const std::function<void(mjData*)>& setState,
                                     const ContactAllowance* allowance) const {
-  DataPtr d = acquire();
-  setState(d.get());
-  d->warning[mjWARN_CONTACTFULL].number = 0;
-  mj_kinematics(model_, d.get());
-  {
-    AllowanceScope scope(allowance);
-    mj_collision(model_, d.get());
-  }
-  if (d->warning[mjWARN_CONTACTFULL].number > 0) {
-    release(std::move(d));
-    // Dropped contacts would make a colliding state look free: never answer in that case.
-    throw ContactBufferFull(model_->nconmax);
-  }
-  const CheckResult r = evaluate(d.get(), allowance);
-  release(std::move(d));
-  return r;
+  return run(setState, allowance, false);
 }
 
-CheckResult CollisionChecker::evaluate(mjData* d, const ContactAllowance* allowance) const {
-  CheckResult r;
-  // With a clearance the margin reports contacts up to `clearance` apart; anything closer than
-  // clearance - tolerance offends. Without one, any overlap deeper than tolerance offends.
-  const double limit = options_.clearance - options_.tolerance;
+bool CollisionChecker::isValid(const std::function<void(mjData*)>& setState, const ContactAllowance* allowance) const {
+  return run(setState, allowance, true).valid;
+}
+
+CheckResult CollisionChecker::checkWithMujoco(std::span<const double> qpos, const ContactAllowance* allowance) const {
+  if (static_cast<int>(qpos.size()) != model_->nq)
+    throw std::invalid_argument("CollisionChecker::checkWithMujoco: qpos has " + std::to_string(qpos.size()) +
+                                " values, the model has nq = " + std::to_string(model_->nq));
+  ScratchPtr s = acquire();
+  try {
+    mju_copy(s->data->qpos, qpos.data(), model_->nq);
+    const CheckResult r = runMujoco(*s, allowance);
+    release(std::move(s));
+    return r;
+  } catch (...) {
+    release(std::move(s));  // runMujoco has reset the driver's state already
+    throw;
+  }
+}
+
+CheckResult CollisionChecker::runMujoco(Scratch& s, const ContactAllowance* allowance) const {
+  mjData* d = s.data.get();
+  s.kinematics.reset();  // mj_kinematics rewrites every pose the driver's state describes
+  d->warning[mjWARN_CONTACTFULL].number = 0;
+  mj_kinematics(model_, d);
+  {
+    AllowanceScope scope(allowance);
+    mj_collision(model_, d);
+  }
+  // Dropped contacts would make a colliding state look free: never answer in that case.
+  if (d->warning[mjWARN_CONTACTFULL].number > 0) throw ContactBufferFull(model_->nconmax);
+  Tally tally(options_);
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
-    if (c.dist >= limit) continue;
-    const int b1 = model_->geom_bodyid[c.geom1], b2 = model_->geom_bodyid[c.geom2];
-    if (allowance && allowance->allowed(b1, b2)) continue;
-    ++r.offending;
-    const double depth = options_.clearance - c.dist;
-    if (r.valid || depth > r.depth) {
-      r.depth = depth;
-      r.geom1 = c.geom1;
-      r.geom2 = c.geom2;
-    }
-    r.valid = false;
+    if (allowance && allowance->allowed(model_->geom_bodyid[c.geom1], model_->geom_bodyid[c.geom2])) continue;
+    tally.add(c.dist, c.geom1, c.geom2);
   }
-  return r;
+  return tally.r;
+}
+
+void CollisionChecker::refreshBounds(Scratch& s) const {
+  const mjData* d = s.data.get();
+  for (int b : s.kinematics.moved) {
+    Aabb body{{mjMAXVAL, mjMAXVAL, mjMAXVAL}, {-mjMAXVAL, -mjMAXVAL, -mjMAXVAL}};
+    for (int g : kinematics_->collidableGeoms(b)) {
+      if (!geomBounded_[g]) continue;
+      const mjtNum* c = d->geom_xpos + 3 * g;
+      const mjtNum* R = d->geom_xmat + 9 * g;
+      const std::array<double, 3>& e = geomExtents_[g];
+      Aabb& box = s.geomBox[g];
+      for (int i = 0; i < 3; ++i) {
+        const double r = std::abs(R[3 * i]) * e[0] + std::abs(R[3 * i + 1]) * e[1] + std::abs(R[3 * i + 2]) * e[2] +
+                         geomGrow_[g];
+        box.lo[i] = c[i] - r;
+        box.hi[i] = c[i] + r;
+        body.lo[i] = std::min(body.lo[i], box.lo[i]);
+        body.hi[i] = std::max(body.hi[i], box.hi[i]);
+      }
+    }
+    s.bodyBox[b] = body;
+  }
+}
+
+namespace {
+
+// MuJoCo's own geom-center-to-plane distance test of mj_collideGeoms (g1 the plane).
+double planeDistance(const mjData* d, int plane, int g) {
+  const mjtNum* R = d->geom_xmat + 9 * plane;
+  const mjtNum normal[3] = {R[2], R[5], R[8]};
+  mjtNum dif[3];
+  mju_sub3(dif, d->geom_xpos + 3 * g, d->geom_xpos + 3 * plane);
+  return mju_dot3(dif, normal);
+}
+
+}  // namespace
+
+// collideGeoms, keeping withContacts in step.
+bool CollisionChecker::collideBodies(Scratch& s, int i, double stopBelow) const {
+  const bool complete = collideGeoms(s, i, stopBelow);
+  Scratch::BodyPairContacts& cached = s.pairs[i];
+  if (cached.listed != !cached.contacts.empty()) {
+    cached.listed = !cached.contacts.empty();
+    const auto at = std::lower_bound(s.withContacts.begin(), s.withContacts.end(), i);
+    if (cached.listed)
+      s.withContacts.insert(at, i);
+    else
+      s.withContacts.erase(at);
+  }
+  return complete;
+}
+
+// Every contact of one body pair into s.pairs[i]. A geom pair reaches MuJoCo's narrow phase
+// unless one of these proves it free: geom boxes apart, bounding spheres apart (the
+// prefilter's test and mj_collideGeoms' own), a plane's side, the oriented boxes apart.
+// Returns false when it stopped early at a contact closer than `stopBelow`.
+bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
+  const BodyPair& bp = pairs_->bodyPairs[i];
+  std::vector<Scratch::Contact>& out = s.pairs[i].contacts;
+  out.clear();
+  if (bodyBounded_[bp.b1] && bodyBounded_[bp.b2] && !overlaps(s.bodyBox[bp.b1], s.bodyBox[bp.b2])) return true;
+  const mjModel* m = model_;
+  mjData* d = s.data.get();
+  for (int k = bp.begin; k < bp.end; ++k) {
+    const GeomPair& p = pairs_->geomPairs[k];
+    const int g1 = p.g1, g2 = p.g2;
+    const bool boxes = geomBounded_[g1] && geomBounded_[g2];
+    if (boxes && !overlaps(s.geomBox[g1], s.geomBox[g2])) continue;
+    const mjtNum* c1 = d->geom_xpos + 3 * g1;
+    const mjtNum* c2 = d->geom_xpos + 3 * g2;
+    const double rb1 = m->geom_rbound[g1], rb2 = m->geom_rbound[g2];
+    if (rb1 > 0 && rb2 > 0) {
+      const double r = rb1 + rb2 + p.margin;
+      const double dx = c2[0] - c1[0], dy = c2[1] - c1[1], dz = c2[2] - c1[2];
+      if (dx * dx + dy * dy + dz * dz > r * r) continue;
+      if (mju_dist3(c1, c2) > rb1 + rb2 + p.margin) continue;
+    }
+    if (m->geom_type[g1] == mjGEOM_PLANE && rb2 > 0 && planeDistance(d, g1, g2) > p.margin + rb2) continue;
+    if (m->geom_type[g2] == mjGEOM_PLANE && rb1 > 0 && planeDistance(d, g2, g1) > p.margin + rb1) continue;
+    if (boxes) {
+      const std::array<double, 3>& e2 = geomExtents_[g2];
+      const double e1[3] = {geomExtents_[g1][0] + p.margin, geomExtents_[g1][1] + p.margin,
+                            geomExtents_[g1][2] + p.margin};
+      const double t[3] = {c2[0] - c1[0], c2[1] - c1[1], c2[2] - c1[2]};
+      const mjtNum* R1 = d->geom_xmat + 9 * g1;
+      const mjtNum* R2 = d->geom_xmat + 9 * g2;
+      if (separatedOnAxesOf(R1, e1, R2, e2.data(), t) || separatedOnAxesOf(R2, e2.data(), R1, e1, t)) continue;
+    }
+    mjContact* con = s.narrow.data();
+    const int n = p.collide(m, d, con, g1, g2, p.margin);
+    if (n > mjMAXCONPAIR) throw MujocoError("MuJoCo error: too many contacts returned by collision function");
+    const bool boxBox = m->geom_type[g1] == mjGEOM_BOX && m->geom_type[g2] == mjGEOM_BOX;
+    bool stop = false;
+    for (int a = 0; a < n; ++a) {
+      // mj_collideGeoms drops a box-box contact when a later one has the same position
+      bool repeated = false;
+      for (int b = a + 1; boxBox && b < n && !repeated; ++b)
+        repeated = con[a].pos[0] == con[b].pos[0] && con[a].pos[1] == con[b].pos[1] && con[a].pos[2] == con[b].pos[2];
+      if (repeated) continue;
+      out.push_back({con[a].dist, g1, g2});
+      stop = stop || con[a].dist < stopBelow;
+    }
+    if (stop) return false;
+  }
+  return true;
+}
+
+// Only the body pairs a moved body is part of are collided again; the others keep their
+// contacts. Offending contacts are then tallied in MuJoCo's order (same deepest pair on ties).
+CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allowance, bool firstOnly) const {
+  kinematics_->update(model_, s.data.get(), s.kinematics);
+  refreshBounds(s);
+  for (int b : s.kinematics.moved)
+    for (int i : bodyPairsOf_[b])
+      if (!s.pairs[i].dirty) {
+        s.pairs[i].dirty = true;
+        s.dirty.push_back(i);
+      }
+  auto allowed = [&](int i) {
+    return allowance && allowance->allowed(pairs_->bodyPairs[i].b1, pairs_->bodyPairs[i].b2);
+  };
+  Tally tally(options_);
+  if (firstOnly)  // a contact still known may settle it at once
+    for (int i : s.withContacts) {
+      if (s.pairs[i].dirty || allowed(i)) continue;
+      for (const Scratch::Contact& c : s.pairs[i].contacts)
+        if (tally.add(c.dist, c.geom1, c.geom2)) return tally.r;
+    }
+  const double stopBelow = firstOnly ? tally.limit : -std::numeric_limits<double>::infinity();
+  size_t keep = 0;
+  for (size_t k = 0; k < s.dirty.size(); ++k) {
+    const int i = s.dirty[k];
+    if (allowed(i)) {  // not needed now: stays dirty
+      s.dirty[keep++] = i;
+      continue;
+    }
+    if (collideBodies(s, i, stopBelow)) {
+      s.pairs[i].dirty = false;
+      continue;
+    }
+    // stopped at an offending contact: this pair and the ones not reached stay dirty
+    for (; k < s.dirty.size(); ++k) s.dirty[keep++] = s.dirty[k];
+    s.dirty.resize(keep);
+    for (const Scratch::Contact& c : s.pairs[i].contacts) tally.add(c.dist, c.geom1, c.geom2);
+    return tally.r;
+  }
+  s.dirty.resize(keep);
+  long total = 0;
+  for (int i : s.withContacts) {
+    if (allowed(i)) continue;
+    for (const Scratch::Contact& c : s.pairs[i].contacts) {
+      ++total;
+      if (!firstOnly) tally.add(c.dist, c.geom1, c.geom2);
+    }
+  }
+  // MuJoCo would have dropped contacts past nconmax (check() has always refused to answer then).
+  if (total > model_->nconmax) throw ContactBufferFull(model_->nconmax);
+  return tally.r;
 }
 
 std::string CollisionChecker::describe(const CheckResult& r) const {

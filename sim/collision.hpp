@@ -3,7 +3,10 @@
 // one shared const mjModel, one mjData per concurrent caller (leased from a pool).
 #include <mujoco/mujoco.h>
 
+#include <array>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -18,7 +21,9 @@ namespace tangle::sim {
 // MuJoCo's contype/conaffinity rule and adds an exact-conservative test: two geoms whose
 // oriented bounding boxes (grown by the contact margin) are separated along one of their six
 // face axes cannot touch, so the pair is skipped. It never drops a real contact
-// (tests/test_collision_filter.cpp compares against the unfiltered engine). Process-wide.
+// (tests/test_collision_filter.cpp compares against the unfiltered engine). Process-wide; it
+// serves every mj_collision call (physics, CollisionChecker::checkWithMujoco). The checker's
+// own driver applies the same test itself.
 void setContactPrefilter(bool enabled);
 bool contactPrefilterEnabled();
 
@@ -52,6 +57,16 @@ struct CheckerOptions {
   double clearance = 0.0;
 };
 
+struct CandidatePairs;
+class PartialKinematics;
+
+// How a check runs (docs/collision.md). The checker's own driver: kinematics only for the
+// bodies that moved since the same mjData's last check (bit-identical to mj_kinematics), a
+// broad phase over the geom pairs MuJoCo's filter can ever pass (body boxes, geom boxes,
+// bounding spheres, the oriented-box test above), MuJoCo's own narrow-phase function on every
+// pair that survives, and the contacts of a body pair reused while neither body moved. Models
+// it does not cover (<pair> elements, collision="predefined", height fields, contacts disabled)
+// run MuJoCo's mj_kinematics + mj_collision instead, as checkWithMujoco does.
 class CollisionChecker {
  public:
   explicit CollisionChecker(const mjModel* m, CheckerOptions options = {});
@@ -66,26 +81,51 @@ class CollisionChecker {
 
   // Full qpos (m->nq values).
   CheckResult check(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
-  bool isValid(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const {
-    return check(qpos, allowance).valid;
-  }
-  // For callers that set the state themselves (qpos and, for static bodies, nothing else).
+  // The same answer as check(...).valid, faster on colliding states: stops at the first
+  // offending contact (so it cannot report a contact-buffer overflow behind it).
+  bool isValid(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
+  // For callers that set the state themselves (qpos and mocap poses; the pooled mjData keeps
+  // whatever the previous check left in fields setState does not write).
   CheckResult check(const std::function<void(mjData*)>& setState,
                     const ContactAllowance* allowance = nullptr) const;
+  bool isValid(const std::function<void(mjData*)>& setState, const ContactAllowance* allowance = nullptr) const;
+
+  // The reference: MuJoCo's mj_kinematics + mj_collision on the same model copy (with whatever
+  // mjcb_contactfilter is installed), evaluated the same way. For tests and benchmarks.
+  CheckResult checkWithMujoco(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
+  // False when this model runs MuJoCo's pipeline for every check (see the class comment).
+  bool usesOwnDriver() const { return pairs_ != nullptr; }
 
   // "ring (ring_seg03) vs card (card_top): 2.31 mm deep" — for error messages.
   std::string describe(const CheckResult& r) const;
 
  private:
-  CheckResult evaluate(mjData* d, const ContactAllowance* allowance) const;
-  DataPtr acquire() const;
-  void release(DataPtr d) const;
+  struct Scratch;  // one mjData and what the driver keeps about its last state
+  struct ScratchDeleter {
+    void operator()(Scratch* s) const;
+  };
+  using ScratchPtr = std::unique_ptr<Scratch, ScratchDeleter>;
+  template <class SetState>
+  CheckResult run(const SetState& setState, const ContactAllowance* allowance, bool firstOnly) const;
+  CheckResult runDriver(Scratch& s, const ContactAllowance* allowance, bool firstOnly) const;
+  CheckResult runMujoco(Scratch& s, const ContactAllowance* allowance) const;
+  bool collideBodies(Scratch& s, int bodyPair, double stopBelow) const;
+  bool collideGeoms(Scratch& s, int bodyPair, double stopBelow) const;
+  void refreshBounds(Scratch& s) const;
+  ScratchPtr acquire() const;
+  void release(ScratchPtr s) const;
 
   ModelPtr ownedCopy_;  // margins + clearance, small stack (model_ points here)
   const mjModel* model_;
   CheckerOptions options_;
+  std::unique_ptr<const CandidatePairs> pairs_;  // null: MuJoCo's pipeline for every check
+  std::unique_ptr<const PartialKinematics> kinematics_;
+  std::vector<char> geomBounded_, bodyBounded_;  // finite boxes (no plane / unbounded geom)
+  std::vector<std::array<double, 3>> geomExtents_;  // geomLocalExtents
+  std::vector<double> geomGrow_;                     // box growth: the geom's margin (>= 0) + guard
+  std::vector<std::vector<int>> bodyPairsOf_;        // per body: its CandidatePairs::bodyPairs
   mutable std::mutex poolMutex_;
-  mutable std::vector<DataPtr> pool_;
+  mutable std::vector<ScratchPtr> pool_;
 };
 
 }  // namespace tangle::sim
