@@ -240,14 +240,20 @@ CheckResult CollisionChecker::checkWithMujoco(std::span<const double> qpos, cons
   if (static_cast<int>(qpos.size()) != model_->nq)
     throw std::invalid_argument("CollisionChecker::checkWithMujoco: qpos has " + std::to_string(qpos.size()) +
                                 " values, the model has nq = " + std::to_string(model_->nq));
+  return checkWithMujoco([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance);
+}
+
+CheckResult CollisionChecker::checkWithMujoco(const std::function<void(mjData*)>& setState,
+                                              const ContactAllowance* allowance) const {
   ScratchPtr s = acquire();
   try {
-    mju_copy(s->data->qpos, qpos.data(), model_->nq);
+    setState(s->data.get());
     const CheckResult r = runMujoco(*s, allowance);
     release(std::move(s));
     return r;
   } catch (...) {
-    release(std::move(s));  // runMujoco has reset the driver's state already
+    s->kinematics.reset();
+    release(std::move(s));
     throw;
   }
 }

@@ -93,6 +93,8 @@ class CollisionChecker {
   // The reference: MuJoCo's mj_kinematics + mj_collision on the same model copy (with whatever
   // mjcb_contactfilter is installed), evaluated the same way. For tests and benchmarks.
   CheckResult checkWithMujoco(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
+  CheckResult checkWithMujoco(const std::function<void(mjData*)>& setState,
+                              const ContactAllowance* allowance = nullptr) const;
   // False when this model runs MuJoCo's pipeline for every check (see the class comment).
   bool usesOwnDriver() const { return pairs_ != nullptr; }
 

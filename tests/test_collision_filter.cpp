@@ -71,8 +71,9 @@ TEST(ContactPrefilter, IsOnByDefault) {
 }
 
 // The filter also skips the pairs a check's ContactAllowance allows (and honours <exclude> last).
-// On the full scene with random arm configurations near the card, a check with the filter gives
-// the same answer, depth and offending pair as MuJoCo's unfiltered engine.
+// On the full scene with random arm configurations near the card, MuJoCo's pipeline with the
+// filter (CollisionChecker::checkWithMujoco) gives the same answer, depth and offending pair as
+// without it. (The checker's own driver is compared with MuJoCo in test_collision_driver.cpp.)
 TEST(ContactPrefilter, SameCheckResultsWithAnAllowanceOnTheScene) {
   installMujocoHandlers();
   ModelPtr m = loadModel(sourcePath("models/scene.xml"));
@@ -99,9 +100,9 @@ TEST(ContactPrefilter, SameCheckResultsWithAnAllowanceOnTheScene) {
     puzzle.setRingPose(q, puzzle.cardPose(m.get()) * Pose{Eigen::Vector3d(0.1 * (2 * u(rng) - 1), 0.1 * (2 * u(rng) - 1), 0.02 * (2 * u(rng) - 1)),
                                                           Eigen::Quaterniond(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized()});
     setContactPrefilter(false);
-    const CheckResult plain = checker.check(q, &allowance);
+    const CheckResult plain = checker.checkWithMujoco(q, &allowance);
     setContactPrefilter(true);
-    const CheckResult filtered = checker.check(q, &allowance);
+    const CheckResult filtered = checker.checkWithMujoco(q, &allowance);
     ASSERT_EQ(plain.valid, filtered.valid) << "configuration " << i;
     ASSERT_EQ(plain.offending, filtered.offending) << "configuration " << i;
     ASSERT_NEAR(plain.depth, filtered.depth, 1e-12) << "configuration " << i;
