@@ -128,6 +128,18 @@ struct CollisionChecker::Scratch {
   std::vector<int> dirty;               // the dirty pairs
   std::vector<int> withContacts;        // pairs with contacts, sorted (MuJoCo's order)
   std::vector<mjContact> narrow;        // one narrow-phase call's output
+
+  // Keeps withContacts in step with pairs[i].contacts.
+  void relist(int i) {
+    BodyPairContacts& p = pairs[i];
+    if (p.listed == !p.contacts.empty()) return;
+    p.listed = !p.contacts.empty();
+    const auto at = std::lower_bound(withContacts.begin(), withContacts.end(), i);
+    if (p.listed)
+      withContacts.insert(at, i);
+    else
+      withContacts.erase(at);
+  }
 };
 
 void CollisionChecker::ScratchDeleter::operator()(Scratch* s) const { delete s; }
@@ -314,30 +326,15 @@ double planeDistance(const mjData* d, int plane, int g) {
 
 }  // namespace
 
-// collideGeoms, keeping withContacts in step.
-bool CollisionChecker::collideBodies(Scratch& s, int i, double stopBelow) const {
-  const bool complete = collideGeoms(s, i, stopBelow);
-  Scratch::BodyPairContacts& cached = s.pairs[i];
-  if (cached.listed != !cached.contacts.empty()) {
-    cached.listed = !cached.contacts.empty();
-    const auto at = std::lower_bound(s.withContacts.begin(), s.withContacts.end(), i);
-    if (cached.listed)
-      s.withContacts.insert(at, i);
-    else
-      s.withContacts.erase(at);
-  }
-  return complete;
-}
-
-// Every contact of one body pair into s.pairs[i]. A geom pair reaches MuJoCo's narrow phase
-// unless one of these proves it free: geom boxes apart, bounding spheres apart (the
+// Every contact of one body pair into s.pairs[i].contacts (whose boxes overlap). A geom pair
+// reaches MuJoCo's narrow phase unless one of these proves it free: geom boxes apart, bounding
+// spheres apart (the
 // prefilter's test and mj_collideGeoms' own), a plane's side, the oriented boxes apart.
 // Returns false when it stopped early at a contact closer than `stopBelow`.
 bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
   const BodyPair& bp = pairs_->bodyPairs[i];
   std::vector<Scratch::Contact>& out = s.pairs[i].contacts;
   out.clear();
-  if (bodyBounded_[bp.b1] && bodyBounded_[bp.b2] && !overlaps(s.bodyBox[bp.b1], s.bodyBox[bp.b2])) return true;
   const mjModel* m = model_;
   mjData* d = s.data.get();
   for (int k = bp.begin; k < bp.end; ++k) {
@@ -409,12 +406,22 @@ CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allo
   size_t keep = 0;
   for (size_t k = 0; k < s.dirty.size(); ++k) {
     const int i = s.dirty[k];
-    if (allowed(i)) {  // not needed now: stays dirty
+    const BodyPair& bp = pairs_->bodyPairs[i];
+    if (allowance && allowance->allowed(bp.b1, bp.b2)) {  // not needed now: stays dirty
       s.dirty[keep++] = i;
       continue;
     }
-    if (collideBodies(s, i, stopBelow)) {
-      s.pairs[i].dirty = false;
+    Scratch::BodyPairContacts& cached = s.pairs[i];
+    if (bodyBounded_[bp.b1] && bodyBounded_[bp.b2] && !overlaps(s.bodyBox[bp.b1], s.bodyBox[bp.b2])) {
+      cached.contacts.clear();  // the two bodies' boxes are apart
+      s.relist(i);
+      cached.dirty = false;
+      continue;
+    }
+    const bool complete = collideGeoms(s, i, stopBelow);
+    s.relist(i);
+    if (complete) {
+      cached.dirty = false;
       continue;
     }
     // stopped at an offending contact: this pair and the ones not reached stay dirty

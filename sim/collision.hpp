@@ -111,7 +111,6 @@ class CollisionChecker {
   CheckResult run(const SetState& setState, const ContactAllowance* allowance, bool firstOnly) const;
   CheckResult runDriver(Scratch& s, const ContactAllowance* allowance, bool firstOnly) const;
   CheckResult runMujoco(Scratch& s, const ContactAllowance* allowance) const;
-  bool collideBodies(Scratch& s, int bodyPair, double stopBelow) const;
   bool collideGeoms(Scratch& s, int bodyPair, double stopBelow) const;
   void refreshBounds(Scratch& s) const;
   ScratchPtr acquire() const;
