@@ -148,12 +148,13 @@ CollisionChecker::CollisionChecker(const mjModel* m, CheckerOptions options)
     : model_(m), options_(options) {
   installMujocoHandlers();
   // Always a private copy: its geom margins carry the clearance, and its mjData need no
-  // dynamics stack. The scene's automatic nstack is 44 MB, which mj_makeData zeroes for every
-  // pooled mjData (~25 ms each, a tenth of a CenterHook solve); kinematics and collision need
-  // a few kB of it.
+  // dynamics stack and no constraint rows. The scene's automatic nstack is 44 MB, which
+  // mj_makeData zeroes for every pooled mjData (~25 ms each, a tenth of a CenterHook solve);
+  // kinematics and collision need a few kB of it.
   ownedCopy_.reset(mj_copyModel(nullptr, m));
   for (int g = 0; g < ownedCopy_->ngeom; ++g) ownedCopy_->geom_margin[g] += options_.clearance;
   ownedCopy_->nstack = std::min(ownedCopy_->nstack, kCheckerStack);
+  ownedCopy_->njmax = std::min(ownedCopy_->njmax, kCheckerConstraintRows);
   model_ = ownedCopy_.get();
   if (!driverCovers(model_)) return;
 
@@ -171,8 +172,9 @@ CollisionChecker::CollisionChecker(const mjModel* m, CheckerOptions options)
   }
   bodyPairsOf_.resize(static_cast<size_t>(c->nbody));
   for (size_t i = 0; i < pairs_->bodyPairs.size(); ++i) {
-    bodyPairsOf_[pairs_->bodyPairs[i].b1].push_back(static_cast<int>(i));
-    bodyPairsOf_[pairs_->bodyPairs[i].b2].push_back(static_cast<int>(i));
+    const BodyPair& bp = pairs_->bodyPairs[i];
+    bodyPairsOf_[bp.b1].emplace_back(static_cast<int>(i), bp.b2);
+    bodyPairsOf_[bp.b2].emplace_back(static_cast<int>(i), bp.b1);
   }
   for (int b = 0; b < c->nbody; ++b) {
     const std::vector<int>& geoms = kinematics_->collidableGeoms(b);
@@ -386,12 +388,22 @@ bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
 CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allowance, bool firstOnly) const {
   kinematics_->update(model_, s.data.get(), s.kinematics);
   refreshBounds(s);
+  // A pair of a moved body: settled at once if the two bodies' boxes are apart (no contacts,
+  // whatever the allowance), else dirty until collided.
   for (int b : s.kinematics.moved)
-    for (int i : bodyPairsOf_[b])
-      if (!s.pairs[i].dirty) {
-        s.pairs[i].dirty = true;
-        s.dirty.push_back(i);
+    for (const auto& [i, other] : bodyPairsOf_[b]) {
+      Scratch::BodyPairContacts& p = s.pairs[i];
+      if (p.dirty) continue;
+      if (bodyBounded_[b] && bodyBounded_[other] && !overlaps(s.bodyBox[b], s.bodyBox[other])) {
+        if (p.listed) {
+          p.contacts.clear();
+          s.relist(i);
+        }
+        continue;
       }
+      p.dirty = true;
+      s.dirty.push_back(i);
+    }
   auto allowed = [&](int i) {
     return allowance && allowance->allowed(pairs_->bodyPairs[i].b1, pairs_->bodyPairs[i].b2);
   };

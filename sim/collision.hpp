@@ -10,6 +10,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/world.hpp"
@@ -74,10 +75,14 @@ class CollisionChecker {
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
-  // The checker's own copy of the model: geom margins grown by the clearance and a stack of
-  // kCheckerStack, enough for mj_kinematics / mj_collision / mj_jacSite, not for mj_step.
+  // The checker's own copy of the model: geom margins grown by the clearance, a stack of
+  // kCheckerStack and room for kCheckerConstraintRows constraint rows (njmax): enough for
+  // mj_kinematics / mj_collision / mj_jacSite, not for mj_forward or mj_step.
   const mjModel* model() const { return model_; }
   static constexpr int kCheckerStack = 1 << 17;  // mjtNum values (1 MB)
+  // The scene's njmax of 1000 makes every mjData 13 MB (efc_AR alone is njmax^2 values), all of
+  // it zeroed by mj_makeData; checks use no constraint rows.
+  static constexpr int kCheckerConstraintRows = 1;
 
   // Full qpos (m->nq values).
   CheckResult check(std::span<const double> qpos, const ContactAllowance* allowance = nullptr) const;
@@ -124,7 +129,7 @@ class CollisionChecker {
   std::vector<char> geomBounded_, bodyBounded_;  // finite boxes (no plane / unbounded geom)
   std::vector<std::array<double, 3>> geomExtents_;  // geomLocalExtents
   std::vector<double> geomGrow_;                     // box growth: the geom's margin (>= 0) + guard
-  std::vector<std::vector<int>> bodyPairsOf_;        // per body: its CandidatePairs::bodyPairs
+  std::vector<std::vector<std::pair<int, int>>> bodyPairsOf_;  // per body: (its body pair, the other body)
   mutable std::mutex poolMutex_;
   mutable std::vector<ScratchPtr> pool_;
 };
