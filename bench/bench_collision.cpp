@@ -55,10 +55,13 @@ std::vector<std::vector<double>> makeStates(const mjModel* m, int count, bool ar
   return out;
 }
 
-// One model and one checker shared by every benchmark thread, as the planners share them.
+// One model and one checker shared by every benchmark thread, as the planners share them. One
+// check when built, so the checker's first mjData (made once per thread) is not timed.
 struct Fixture {
   Fixture(const char* model, bool arms)
-      : m(tangle::sim::loadModel(tangle::sim::sourcePath(model))), states(makeStates(m.get(), 1024, arms)), checker(m.get()) {}
+      : m(tangle::sim::loadModel(tangle::sim::sourcePath(model))), states(makeStates(m.get(), 1024, arms)), checker(m.get()) {
+    checker.check(states[0]);
+  }
   tangle::sim::ModelPtr m;
   std::vector<std::vector<double>> states;
   CollisionChecker checker;
