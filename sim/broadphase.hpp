@@ -34,9 +34,11 @@ double pairMargin(const mjModel* m, int g1, int g2);
 struct Aabb {
   double lo[3], hi[3];
 };
-inline bool overlaps(const Aabb& a, const Aabb& b) {
-  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
-         a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
+// Provably apart: false for boxes that touch, overlap, or hold a NaN (a pose gone wrong is never
+// declared free here; MuJoCo's narrow phase sees it).
+inline bool apart(const Aabb& a, const Aabb& b) {
+  return a.lo[0] > b.hi[0] || b.lo[0] > a.hi[0] || a.lo[1] > b.hi[1] || b.lo[1] > a.hi[1] || a.lo[2] > b.hi[2] ||
+         b.lo[2] > a.hi[2];
 }
 
 struct GeomPair {

@@ -50,6 +50,12 @@ int obbPrefilter(const mjModel* m, mjData* d, int g1, int g2) {
   return m->nexclude && bodiesExcluded(m, m->geom_bodyid[g1], m->geom_bodyid[g2]) ? 1 : 0;
 }
 
+void requireFullQpos(const mjModel* m, std::span<const double> qpos, const char* what) {
+  if (static_cast<int>(qpos.size()) != m->nq)
+    throw std::invalid_argument(std::string("CollisionChecker::") + what + ": qpos has " + std::to_string(qpos.size()) +
+                                " values, the model has nq = " + std::to_string(m->nq));
+}
+
 // Box growth beyond the margin: covers the round-off of the box corners (a few ulp of 1 m).
 constexpr double kBoxRoundingGuard = 1e-9;
 
@@ -63,27 +69,6 @@ bool driverCovers(const mjModel* m) {
     if (m->geom_type[g] == mjGEOM_HFIELD) return false;
   return true;
 }
-
-// Offending contacts, in the order they are offered, as CheckResult reports them.
-struct Tally {
-  explicit Tally(const CheckerOptions& o) : clearance(o.clearance), limit(o.clearance - o.tolerance) {}
-  // With a clearance the margin reports contacts up to `clearance` apart; anything closer than
-  // clearance - tolerance offends. Without one, any overlap deeper than tolerance offends.
-  bool add(double dist, int g1, int g2) {
-    if (dist >= limit) return false;
-    ++r.offending;
-    const double depth = clearance - dist;
-    if (r.valid || depth > r.depth) {
-      r.depth = depth;
-      r.geom1 = g1;
-      r.geom2 = g2;
-    }
-    r.valid = false;
-    return true;
-  }
-  double clearance, limit;
-  CheckResult r;
-};
 
 }  // namespace
 
@@ -110,6 +95,29 @@ std::vector<int> subtreeBodies(const mjModel* m, int root) {
   }
   return out;
 }
+
+// Offending contacts, in the order they are offered, as CheckResult reports them.
+struct CollisionChecker::Tally {
+  explicit Tally(const CheckerOptions& o) : clearance(o.clearance), limit(o.clearance - o.tolerance) {}
+  // With a clearance the margin reports contacts up to `clearance` apart; anything closer than
+  // clearance - tolerance offends. Without one, any overlap deeper than tolerance offends.
+  bool add(double dist, int g1, int g2) {
+    if (!offends(dist)) return false;
+    ++r.offending;
+    const double depth = clearance - dist;
+    if (r.valid || depth > r.depth) {
+      r.depth = depth;
+      r.geom1 = g1;
+      r.geom2 = g2;
+    }
+    r.valid = false;
+    return true;
+  }
+  // NaN distances offend (as in the check before the driver: only dist >= limit passes).
+  bool offends(double dist) const { return !(dist >= limit); }
+  double clearance, limit;
+  CheckResult r;
+};
 
 struct CollisionChecker::Scratch {
   struct Contact {
@@ -228,16 +236,12 @@ CheckResult CollisionChecker::run(const SetState& setState, const ContactAllowan
 }
 
 CheckResult CollisionChecker::check(std::span<const double> qpos, const ContactAllowance* allowance) const {
-  if (static_cast<int>(qpos.size()) != model_->nq)
-    throw std::invalid_argument("CollisionChecker::check: qpos has " + std::to_string(qpos.size()) +
-                                " values, the model has nq = " + std::to_string(model_->nq));
+  requireFullQpos(model_, qpos, "check");
   return run([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance, false);
 }
 
 bool CollisionChecker::isValid(std::span<const double> qpos, const ContactAllowance* allowance) const {
-  if (static_cast<int>(qpos.size()) != model_->nq)
-    throw std::invalid_argument("CollisionChecker::isValid: qpos has " + std::to_string(qpos.size()) +
-                                " values, the model has nq = " + std::to_string(model_->nq));
+  requireFullQpos(model_, qpos, "isValid");
   return run([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance, true).valid;
 }
 
@@ -251,9 +255,7 @@ bool CollisionChecker::isValid(const std::function<void(mjData*)>& setState, con
 }
 
 CheckResult CollisionChecker::checkWithMujoco(std::span<const double> qpos, const ContactAllowance* allowance) const {
-  if (static_cast<int>(qpos.size()) != model_->nq)
-    throw std::invalid_argument("CollisionChecker::checkWithMujoco: qpos has " + std::to_string(qpos.size()) +
-                                " values, the model has nq = " + std::to_string(model_->nq));
+  requireFullQpos(model_, qpos, "checkWithMujoco");
   return checkWithMujoco([&](mjData* d) { mju_copy(d->qpos, qpos.data(), model_->nq); }, allowance);
 }
 
@@ -332,8 +334,8 @@ double planeDistance(const mjData* d, int plane, int g) {
 // reaches MuJoCo's narrow phase unless one of these proves it free: geom boxes apart, bounding
 // spheres apart (the
 // prefilter's test and mj_collideGeoms' own), a plane's side, the oriented boxes apart.
-// Returns false when it stopped early at a contact closer than `stopBelow`.
-bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
+// With `stopAt`, returns false as soon as a contact offends it (the pair's list is then partial).
+bool CollisionChecker::collideGeoms(Scratch& s, int i, const Tally* stopAt) const {
   const BodyPair& bp = pairs_->bodyPairs[i];
   std::vector<Scratch::Contact>& out = s.pairs[i].contacts;
   out.clear();
@@ -343,7 +345,7 @@ bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
     const GeomPair& p = pairs_->geomPairs[k];
     const int g1 = p.g1, g2 = p.g2;
     const bool boxes = geomBounded_[g1] && geomBounded_[g2];
-    if (boxes && !overlaps(s.geomBox[g1], s.geomBox[g2])) continue;
+    if (boxes && apart(s.geomBox[g1], s.geomBox[g2])) continue;
     const mjtNum* c1 = d->geom_xpos + 3 * g1;
     const mjtNum* c2 = d->geom_xpos + 3 * g2;
     const double rb1 = m->geom_rbound[g1], rb2 = m->geom_rbound[g2];
@@ -376,7 +378,7 @@ bool CollisionChecker::collideGeoms(Scratch& s, int i, double stopBelow) const {
         repeated = con[a].pos[0] == con[b].pos[0] && con[a].pos[1] == con[b].pos[1] && con[a].pos[2] == con[b].pos[2];
       if (repeated) continue;
       out.push_back({con[a].dist, g1, g2});
-      stop = stop || con[a].dist < stopBelow;
+      stop = stop || (stopAt && stopAt->offends(con[a].dist));
     }
     if (stop) return false;
   }
@@ -394,7 +396,7 @@ CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allo
     for (const auto& [i, other] : bodyPairsOf_[b]) {
       Scratch::BodyPairContacts& p = s.pairs[i];
       if (p.dirty) continue;
-      if (bodyBounded_[b] && bodyBounded_[other] && !overlaps(s.bodyBox[b], s.bodyBox[other])) {
+      if (bodyBounded_[b] && bodyBounded_[other] && apart(s.bodyBox[b], s.bodyBox[other])) {
         if (p.listed) {
           p.contacts.clear();
           s.relist(i);
@@ -414,7 +416,6 @@ CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allo
       for (const Scratch::Contact& c : s.pairs[i].contacts)
         if (tally.add(c.dist, c.geom1, c.geom2)) return tally.r;
     }
-  const double stopBelow = firstOnly ? tally.limit : -std::numeric_limits<double>::infinity();
   size_t keep = 0;
   for (size_t k = 0; k < s.dirty.size(); ++k) {
     const int i = s.dirty[k];
@@ -424,13 +425,13 @@ CheckResult CollisionChecker::runDriver(Scratch& s, const ContactAllowance* allo
       continue;
     }
     Scratch::BodyPairContacts& cached = s.pairs[i];
-    if (bodyBounded_[bp.b1] && bodyBounded_[bp.b2] && !overlaps(s.bodyBox[bp.b1], s.bodyBox[bp.b2])) {
+    if (bodyBounded_[bp.b1] && bodyBounded_[bp.b2] && apart(s.bodyBox[bp.b1], s.bodyBox[bp.b2])) {
       cached.contacts.clear();  // the two bodies' boxes are apart
       s.relist(i);
       cached.dirty = false;
       continue;
     }
-    const bool complete = collideGeoms(s, i, stopBelow);
+    const bool complete = collideGeoms(s, i, firstOnly ? &tally : nullptr);
     s.relist(i);
     if (complete) {
       cached.dirty = false;

@@ -108,6 +108,7 @@ class CollisionChecker {
 
  private:
   struct Scratch;  // one mjData and what the driver keeps about its last state
+  struct Tally;    // the offending contacts of one check
   struct ScratchDeleter {
     void operator()(Scratch* s) const;
   };
@@ -116,7 +117,7 @@ class CollisionChecker {
   CheckResult run(const SetState& setState, const ContactAllowance* allowance, bool firstOnly) const;
   CheckResult runDriver(Scratch& s, const ContactAllowance* allowance, bool firstOnly) const;
   CheckResult runMujoco(Scratch& s, const ContactAllowance* allowance) const;
-  bool collideGeoms(Scratch& s, int bodyPair, double stopBelow) const;
+  bool collideGeoms(Scratch& s, int bodyPair, const Tally* stopAt) const;
   void refreshBounds(Scratch& s) const;
   ScratchPtr acquire() const;
   void release(ScratchPtr s) const;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -61,7 +62,10 @@ void expectSame(const CollisionChecker& driver, const CollisionChecker& referenc
   ASSERT_EQ(got.valid, want.valid) << label;
   ASSERT_EQ(valid, want.valid) << label;
   ASSERT_EQ(got.offending, want.offending) << label;
-  ASSERT_NEAR(got.depth, want.depth, 1e-12) << label;
+  if (std::isnan(want.depth))
+    ASSERT_TRUE(std::isnan(got.depth)) << label;
+  else
+    ASSERT_NEAR(got.depth, want.depth, 1e-12) << label;
   ASSERT_EQ(got.geom1, want.geom1) << label;
   ASSERT_EQ(got.geom2, want.geom2) << label;
   ++cov.checks;
@@ -530,4 +534,25 @@ TEST(CollisionDriver, ModelsWithExplicitPairsRunMujocosPipeline) {
                "state " + std::to_string(i));
   }
   EXPECT_GT(cov.colliding, 30);
+}
+
+// A NaN in qpos (a pose gone wrong upstream) gets MuJoCo's answer, not "free" from a box test.
+TEST(CollisionDriver, NanStatesGetMujocosAnswer) {
+  const PlainMujoco plain;
+  for (const char* model : {"models/scene.xml", "models/puzzle/ring_card.xml"}) {
+    ModelPtr m = loadModel(sourcePath(model));
+    const CollisionChecker driver(m.get()), reference(m.get());
+    const int home = mj_name2id(m.get(), mjOBJ_KEY, "home");
+    std::vector<double> q(m->qpos0, m->qpos0 + m->nq);
+    if (home >= 0) q.assign(m->key_qpos + home * m->nq, m->key_qpos + (home + 1) * m->nq);
+    Coverage cov;
+    for (int k = 0; k < m->nq; ++k) {
+      std::vector<double> bad = q;
+      bad[k] = std::nan("");
+      expectSame(driver, reference, [&](mjData* d) { mju_copy(d->qpos, bad.data(), m->nq); }, nullptr, k % 2, cov,
+                 std::string(model) + " qpos[" + std::to_string(k) + "]");
+      expectSame(driver, reference, [&](mjData* d) { mju_copy(d->qpos, q.data(), m->nq); }, nullptr, k % 2, cov,
+                 std::string(model) + " back from qpos[" + std::to_string(k) + "]");
+    }
+  }
 }
