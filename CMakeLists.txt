@@ -73,6 +73,8 @@ function(tangle_target_defaults target)
 endfunction()
 
 add_subdirectory(sim)
+add_subdirectory(plan)
+add_subdirectory(exec)
 add_subdirectory(modelgen)
 add_subdirectory(planner)
 add_subdirectory(render)

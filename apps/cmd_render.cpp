@@ -19,8 +19,8 @@
 #include "render/video.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
-#include "sim/plan.hpp"
+#include "exec/executor.hpp"
+#include "plan/plan.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::apps {

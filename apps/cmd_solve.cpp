@@ -3,23 +3,23 @@
 //   [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
 // (docs/plan-format.md). Exit 1 when no plan was found (report.json says which phase and why).
-// --execute then plays the plan in physics (sim/executor.hpp) with the disturbances, replanning
+// --execute then plays the plan in physics (exec/executor.hpp) with the disturbances, replanning
 // from the current state when one throws the run off the plan (docs/robustness.md); writes
 // DIR/execution.json (and DIR/executed_plan.json, the spliced plan, after a replan) and exits 1
 // when the verdict fails.
-#include <nlohmann/json.hpp>
 #include <ompl/util/RandomNumbers.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "apps/commands.hpp"
+#include "exec/executor.hpp"
+#include "plan/json_io.hpp"
+#include "plan/plan.hpp"
+#include "plan/report.hpp"
 #include "planner/manipulation/replan.hpp"
 #include "planner/manipulation/two_level.hpp"
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
-#include "sim/plan.hpp"
 
 namespace tangle::apps {
 namespace {
@@ -34,23 +34,54 @@ struct SolveArgs {
   double replanTimeLimit = -1;  // <= 0: the scenario's time limit
 };
 
-void writeJson(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InputError(path, "", "cannot write");
-    f << j.dump(1) << "\n";
+void printPlanned(const planner::Scenario& s, const planner::SolveResult& r, const std::string& out) {
+  const plan::SolveReport& rep = r.report;
+  std::printf("%s: plan in %.2f s (ring %.1f ms, grasp search %.2f s, arm planning %.2f s in %d calls), %d grasp switches, "
+              "%zu samples, %.1f s of motion -> %s\n",
+              s.name.c_str(), rep.time.total, rep.time.ringPlanning * 1e3, rep.time.graspSearch, rep.time.armPlanning,
+              rep.armPlanningCalls, rep.graspSwitches, r.plan.samples.size(), r.plan.duration(), out.c_str());
+}
+
+void printExecuted(const planner::Scenario& s, const exec::ExecutionResult& ex) {
+  std::printf("%s: execution %s — final ring %.2f mm / %.4f rad from the goal, penetration %.2f mm, ring path deviation "
+              "%.2f mm; %.2f s simulated in %.2f s; %zu disturbance(s), %zu replan(s)\n",
+              s.name.c_str(), ex.passed ? "PASSED" : "FAILED", ex.finalPositionError * 1e3, ex.finalAngleError,
+              ex.maxPenetration * 1e3, ex.ringDeviation * 1e3, ex.simTime, ex.wallTime, ex.disturbancesApplied.size(),
+              ex.replans.size());
+  for (const auto& da : ex.disturbancesApplied) std::printf("  disturbance: %s\n", da.text.c_str());
+  for (const auto& rp : ex.replans)
+    std::printf("  replan at t = %.2f s (%s): %s in %.2f s%s%s\n", rp.t, rp.reason.c_str(), rp.success ? "ok" : "FAILED",
+                rp.seconds, rp.success ? "" : ": ", rp.failure.c_str());
+  for (const std::string& why : ex.reasons) std::printf("  - %s\n", why.c_str());
+}
+
+// Physics playback of DIR/plan.json, with disturbances and replanning from the solve's context.
+bool executePlan(const SolveArgs& a, const planner::Scenario& s, const planner::SolveResult& r,
+                 const planner::SolveOptions& o, const std::vector<exec::DisturbanceSpec>& disturbances) {
+  exec::ExecOptions eo;
+  eo.disturbances = disturbances;
+  if (!a.noReplan) {
+    planner::SolveOptions ro = o;
+    ro.timeLimit = a.replanTimeLimit;
+    eo.replanner = planner::makeReplanner(r.context, ro);
   }
-  std::filesystem::rename(tmp, path);
+  const plan::Plan played = plan::readPlan(a.out + "/plan.json");
+  const exec::ExecutionResult ex = exec::execute(played, a.out + "/scene.xml", eo, nullptr);
+  plan::json_io::writeFile(a.out + "/execution.json", ex.toJson());
+  if (!ex.replans.empty()) {
+    plan::Plan spliced = ex.executed;
+    spliced.model = "scene.xml";
+    plan::writePlan(a.out + "/executed_plan.json", spliced);
+  }
+  printExecuted(s, ex);
+  return ex.passed;
 }
 
 int run(const SolveArgs& a) {
   planner::SolveOptions o;
-  if (a.strategy == "lazy") o.strategy = planner::Strategy::Lazy;
-  else if (a.strategy == "eager") o.strategy = planner::Strategy::Eager;
-  else throw InputError("command line", "--strategy", "must be lazy or eager, not '" + a.strategy + "'");
-  std::vector<sim::DisturbanceSpec> disturbances;
-  for (const std::string& d : a.disturb) disturbances.push_back(sim::parseDisturbance(d));
+  o.strategy = plan::parseName<plan::Strategy>(a.strategy, "command line", "--strategy");
+  std::vector<exec::DisturbanceSpec> disturbances;
+  for (const std::string& d : a.disturb) disturbances.push_back(exec::parseDisturbance(d));
   if (!disturbances.empty() && !a.execute) throw InputError("command line", "--disturb", "needs --execute");
   if (a.render && !a.execute) throw InputError("command line", "--render", "needs --execute");
   if (a.render && !disturbances.empty())
@@ -64,71 +95,18 @@ int run(const SolveArgs& a) {
   o.timeLimit = a.timeLimit;
   o.savedSceneXml = a.out + "/scene.xml";
   const planner::SolveResult r = planner::solveTwoLevel(s, o);
-
-  nlohmann::json report = {
-      {"success", r.success}, {"failure", r.failure}, {"failed_phase", r.failedPhase},
-      {"scenario", a.scenario}, {"problem", planner::problemName(s.problem)}, {"seed", a.seed},
-      {"strategy", a.strategy},
-      {"time", {{"total", r.tTotal}, {"ring_planning", r.tRing}, {"grasp_search", r.tGraspSearch},
-                {"arm_planning", r.tArmPlanning}, {"simplification", r.tSimplify}, {"setup", r.tSetup}}},
-      {"arm_planning_calls", r.armPlanningCalls}, {"grasp_switches", r.graspSwitches},
-      {"grasps_evaluated", r.graspsEvaluated}, {"backtracks", r.backtracks},
-      {"samples", r.samples.size()}, {"motion_seconds", r.samples.empty() ? 0.0 : r.samples.back().t}};
-  writeJson(a.out + "/report.json", report);
-  if (!r.success) {
-    std::fprintf(stderr, "tangle: %s: no plan (%s): %s\n", a.scenario.c_str(), r.failedPhase.c_str(), r.failure.c_str());
+  plan::writeReport(a.out + "/report.json", r.report);
+  if (!r.success()) {
+    std::fprintf(stderr, "tangle: %s: no plan (%s): %s\n", a.scenario.c_str(), plan::nameString(r.report.failedPhase).c_str(),
+                 r.report.failure.c_str());
     return 1;
   }
-  nlohmann::json plan = {{"format", "tangle-plan"}, {"version", 1}, {"model", "scene.xml"},
-                         {"scenario", a.scenario}, {"problem", planner::problemName(s.problem)},
-                         {"seed", a.seed}, {"strategy", a.strategy}, {"joints", r.joints},
-                         {"start_ring", r.startRing.toArray7()}, {"goal_ring", r.goalRing.toArray7()},
-                         {"start_support", s.startSupport == planner::Support::Fixture ? "fixture" : "resting"},
-                         {"goal_support", s.goalSupport == planner::Support::Fixture ? "fixture" : "resting"},
-                         {"grasp_switches", r.graspSwitches}};
-  nlohmann::json samples = nlohmann::json::array();
-  for (const auto& sm : r.samples)
-    samples.push_back({{"t", sm.t}, {"q", sm.q}, {"ring", sm.ring.toArray7()}, {"holder", sm.holder}, {"phase", sm.phase}});
-  plan["samples"] = std::move(samples);
-  nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : r.events)
-    events.push_back({{"t", e.t}, {"type", e.type}, {"arm", e.arm}, {"grasp", e.grasp}, {"grasp_name", e.graspName}});
-  plan["events"] = std::move(events);
-  writeJson(a.out + "/plan.json", plan);
-  std::printf("%s: plan in %.2f s (ring %.1f ms, grasp search %.2f s, arm planning %.2f s in %d calls), %d grasp switches, "
-              "%zu samples, %.1f s of motion -> %s\n",
-              s.name.c_str(), r.tTotal, r.tRing * 1e3, r.tGraspSearch, r.tArmPlanning, r.armPlanningCalls, r.graspSwitches,
-              r.samples.size(), r.samples.back().t, a.out.c_str());
+  plan::writePlan(a.out + "/plan.json", r.plan);
+  printPlanned(s, r, a.out);
   if (!a.execute) return 0;
-
-  // Physics playback, with disturbances and replanning.
-  sim::ExecOptions eo;
-  eo.disturbances = disturbances;
-  if (!a.noReplan) {
-    planner::SolveOptions ro = o;
-    ro.timeLimit = a.replanTimeLimit;
-    eo.replanner = planner::makeReplanner(s, ro);
-  }
-  const sim::Plan played = sim::readPlan(a.out + "/plan.json");
-  const sim::ExecutionResult ex = sim::execute(played, a.out + "/scene.xml", eo, nullptr);
-  writeJson(a.out + "/execution.json", ex.toJson());
-  if (!ex.replans.empty()) {
-    sim::Plan spliced = ex.executed;
-    spliced.model = "scene.xml";
-    writeJson(a.out + "/executed_plan.json", sim::planToJson(spliced));
-  }
-  std::printf("%s: execution %s — final ring %.2f mm / %.4f rad from the goal, penetration %.2f mm, ring path deviation "
-              "%.2f mm; %.2f s simulated in %.2f s; %zu disturbance(s), %zu replan(s)\n",
-              s.name.c_str(), ex.passed ? "PASSED" : "FAILED", ex.finalPositionError * 1e3, ex.finalAngleError,
-              ex.maxPenetration * 1e3, ex.ringDeviation * 1e3, ex.simTime, ex.wallTime, ex.disturbancesApplied.size(),
-              ex.replans.size());
-  for (const auto& da : ex.disturbancesApplied) std::printf("  disturbance: %s\n", da.text.c_str());
-  for (const auto& rp : ex.replans)
-    std::printf("  replan at t = %.2f s (%s): %s in %.2f s%s%s\n", rp.t, rp.reason.c_str(), rp.success ? "ok" : "FAILED",
-                rp.seconds, rp.success ? "" : ": ", rp.failure.c_str());
-  for (const std::string& why : ex.reasons) std::printf("  - %s\n", why.c_str());
+  const bool passed = executePlan(a, s, r, o, disturbances);
   if (a.render) renderRunDir(a.out, a.size, 30, "");  // plays plan.json again, filming it
-  return ex.passed ? 0 : 1;
+  return passed ? 0 : 1;
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 // Per problem: one solve (seed 1, lazy), then N seeded ring slips (the ring slides M metres
 // through the holding gripper, either sense) and N seeded card pushes (M metres in a direction
 // uniform on the sphere), each at a time uniform in 20-70 % of the motion, each played in physics
-// with replanning. A push stops at contact (sim/executor.hpp), so what was applied is recorded.
+// with replanning. A push stops at contact (exec/executor.hpp), so what was applied is recorded.
 // Every run is a forked child of the process that solved the problem, so a run's result depends
 // on its seed alone, not on --jobs or on the runs before it. Writes DIR/results.json and
 // DIR/table.md (also printed). Exit: 0 done, 2 bad input, 3 internal error.
@@ -27,11 +27,11 @@
 #include <string>
 #include <vector>
 
+#include "exec/executor.hpp"
 #include "planner/manipulation/replan.hpp"
 #include "planner/manipulation/two_level.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
 #include "sim/world.hpp"
 
 namespace fs = std::filesystem;
@@ -55,32 +55,32 @@ struct Trial {
 };
 
 // The disturbance of trial (kind, seed): its own generator, so nothing else shifts it.
-tangle::sim::DisturbanceSpec disturbanceFor(const Trial& tr, double magnitude) {
+tangle::exec::DisturbanceSpec disturbanceFor(const Trial& tr, double magnitude) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(tr.seed) * 7919u + (tr.kind == "card" ? 17u : 0u));
   std::uniform_real_distribution<double> uni(0, 1);
   std::normal_distribution<double> gauss;
-  tangle::sim::DisturbanceSpec ds;
+  tangle::exec::DisturbanceSpec ds;
   ds.t = -1;
   ds.fraction = 0.2 + 0.5 * uni(rng);
   if (tr.kind == "slip") {
-    ds.target = tangle::sim::DisturbanceSpec::Target::Ring;
+    ds.target = tangle::exec::DisturbanceSpec::Target::Ring;
     ds.bySlip = true;
     ds.slip = uni(rng) < 0.5 ? -magnitude : magnitude;
   } else {
-    ds.target = tangle::sim::DisturbanceSpec::Target::Card;
+    ds.target = tangle::exec::DisturbanceSpec::Target::Card;
     Eigen::Vector3d dir(gauss(rng), gauss(rng), gauss(rng));
     ds.offset = magnitude * dir.normalized();
   }
   return ds;
 }
 
-json runTrial(const tangle::sim::Plan& plan, const std::string& sceneXml, const tangle::sim::Replanner& replanner,
+json runTrial(const tangle::plan::Plan& plan, const std::string& sceneXml, const tangle::exec::Replanner& replanner,
               const Trial& tr, double magnitude) {
   const auto ds = disturbanceFor(tr, magnitude);
-  tangle::sim::ExecOptions eo;
+  tangle::exec::ExecOptions eo;
   eo.disturbances = {ds};
   eo.replanner = replanner;
-  const auto r = tangle::sim::execute(plan, sceneXml, eo, nullptr);
+  const auto r = tangle::exec::execute(plan, sceneXml, eo, nullptr);
   json j = r.toJson();
   json out = {{"kind", tr.kind},
               {"seed", tr.seed},
@@ -121,14 +121,14 @@ int runProblem(const std::string& problem, const Options& o) {
   so.seed = 1;
   so.savedSceneXml = (fs::path(o.out) / (problem + "-scene.xml")).string();
   const auto solved = tangle::planner::solveTwoLevel(s, so);
-  if (!solved.success) {
-    std::fprintf(stderr, "%s: the undisturbed solve failed: %s\n", problem.c_str(), solved.failure.c_str());
+  if (!solved.success()) {
+    std::fprintf(stderr, "%s: the undisturbed solve failed: %s\n", problem.c_str(), solved.report.failure.c_str());
     return 1;
   }
-  const auto plan = tangle::planner::toPlan(solved, s, "lazy", 1);
+  const tangle::plan::Plan& plan = solved.plan;
   tangle::planner::SolveOptions ro = so;
   ro.timeLimit = o.replanTimeLimit > 0 ? o.replanTimeLimit : s.timeLimit;
-  const auto replanner = tangle::planner::makeReplanner(s, ro);
+  const auto replanner = tangle::planner::makeReplanner(solved.context, ro);
   std::vector<Trial> trials;
   for (int k = 1; k <= o.slips; ++k) trials.push_back({"slip", k});
   for (int k = 1; k <= o.cardPushes; ++k) trials.push_back({"card", k});

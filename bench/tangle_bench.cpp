@@ -37,6 +37,7 @@
 #include <thread>
 #include <vector>
 
+#include "plan/report.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
 #include "sim/world.hpp"
@@ -260,10 +261,9 @@ Exit runToEnd(const std::vector<std::string>& argv, const std::string& log) {
 }
 
 void readReport(Run& r) {
-  const fs::path p = fs::path(r.dir) / "report.json";
-  json j;
+  tangle::plan::SolveReport rep;
   try {
-    j = json::parse(readText(p));
+    rep = tangle::plan::readReport((fs::path(r.dir) / "report.json").string());
   } catch (const std::exception&) {
     r.report = false;
     r.success = false;
@@ -273,23 +273,22 @@ void readReport(Run& r) {
     return;
   }
   r.report = true;
-  r.success = j.value("success", false) && r.exitCode == 0 && fs::exists(fs::path(r.dir) / "plan.json");
-  r.failure = j.value("failure", std::string());
-  r.failedPhase = j.value("failed_phase", std::string());
+  r.success = rep.success && r.exitCode == 0 && fs::exists(fs::path(r.dir) / "plan.json");
+  r.failure = rep.failure;
+  r.failedPhase = tangle::plan::nameString(rep.failedPhase);
   if (!r.success && r.failedPhase.empty()) r.failedPhase = "crashed";
   if (!r.success && r.failure.empty()) r.failure = "tangle solve exited " + std::to_string(r.exitCode);
-  const json t = j.value("time", json::object());
-  r.tTotal = t.value("total", 0.0);
-  r.tRing = t.value("ring_planning", 0.0);
-  r.tGrasp = t.value("grasp_search", 0.0);
-  r.tArm = t.value("arm_planning", 0.0);
-  r.tSimplify = t.value("simplification", 0.0);
-  r.graspSwitches = j.value("grasp_switches", 0);
-  r.armCalls = j.value("arm_planning_calls", 0);
-  r.graspsEvaluated = j.value("grasps_evaluated", 0);
-  r.backtracks = j.value("backtracks", 0);
-  r.samples = j.value("samples", 0LL);
-  r.motionSeconds = j.value("motion_seconds", 0.0);
+  r.tTotal = rep.time.total;
+  r.tRing = rep.time.ringPlanning;
+  r.tGrasp = rep.time.graspSearch;
+  r.tArm = rep.time.armPlanning;
+  r.tSimplify = rep.time.simplification;
+  r.graspSwitches = rep.graspSwitches;
+  r.armCalls = rep.armPlanningCalls;
+  r.graspsEvaluated = rep.graspsEvaluated;
+  r.backtracks = rep.backtracks;
+  r.samples = rep.samples;
+  r.motionSeconds = rep.motionSeconds;
 }
 
 void readExecution(Run& r) {

@@ -23,7 +23,7 @@
 #include "planner/object/roadmap.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
-#include "sim/plan.hpp"
+#include "plan/plan.hpp"
 #include "sim/pose.hpp"
 
 #ifndef TANGLE_SOURCE_DIR
@@ -125,7 +125,7 @@ inline bool runRoadmap(std::string_view data) {
 inline bool runPlan(std::string_view data) {
   const std::string path = Scratch::get().write("fuzz_plan.json", data);
   return acceptedOrRejected([&] {
-    const sim::Plan p = sim::readPlan(path);
+    const plan::Plan p = plan::readPlan(path);
     require(!p.samples.empty(), "accepted a plan without samples");
   });
 }

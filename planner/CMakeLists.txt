@@ -1,6 +1,7 @@
 # Level 1: the ring's roadmap planner (planner/object). Level 2 (grasp, arm, manipulation) joins it.
 add_library(tangle_planner
   scenario.cpp
+  scene_models.cpp
   object/roadmap.cpp
   object/ring_world.cpp
   object/ring_space.cpp
@@ -14,9 +15,13 @@ add_library(tangle_planner
   grasp/follower.cpp
   arm/arm_planner.cpp
   manipulation/manip_world.cpp
+  manipulation/solve_context.cpp
+  manipulation/track.cpp
+  manipulation/search.cpp
+  manipulation/moves.cpp
   manipulation/two_level.cpp
   manipulation/replan.cpp)
 tangle_target_defaults(tangle_planner)
 # Only OMPL's own dir: its config also lists /usr/include, which breaks -isystem include_next.
 target_include_directories(tangle_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})
-target_link_libraries(tangle_planner PUBLIC tangle_sim ${OMPL_LIBRARIES} yaml-cpp)
+target_link_libraries(tangle_planner PUBLIC tangle_exec tangle_plan tangle_sim ${OMPL_LIBRARIES} yaml-cpp)

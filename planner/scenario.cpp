@@ -107,10 +107,7 @@ struct Reader {
     return canonical.string();
   }
   Support support(const YAML::Node& n, const std::string& field) const {
-    const std::string s = str(n, field);
-    if (s == "fixture") return Support::Fixture;
-    if (s == "resting") return Support::Resting;
-    throw InputError(path, field, "unknown support '" + s + "' (expected fixture or resting)");
+    return plan::parseName<Support>(str(n, field), path, field);
   }
 };
 

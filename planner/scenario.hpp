@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "plan/vocabulary.hpp"
 #include "sim/pose.hpp"
 
 namespace tangle::planner {
@@ -10,7 +11,7 @@ namespace tangle::planner {
 enum class Problem { TakeOut, FlipReinsert, ChangeHole, CenterHook };
 std::string problemName(Problem p);
 
-enum class Support { Fixture, Resting };  // how the ring is held when no gripper holds it
+using plan::Support;  // how the ring is held when no gripper holds it
 
 struct Obstacle {
   std::string name;

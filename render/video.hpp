@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "render/renderer.hpp"
-#include "sim/executor.hpp"
+#include "exec/executor.hpp"
 
 namespace tangle::render {
 

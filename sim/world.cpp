@@ -115,6 +115,13 @@ ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& wor
 QuietContactFullWarning::QuietContactFullWarning() { ++quietContactFull; }
 QuietContactFullWarning::~QuietContactFullWarning() { --quietContactFull; }
 
+ModelPtr copyModel(const mjModel* m) {
+  installMujocoHandlers();
+  mjModel* c = mj_copyModel(nullptr, m);
+  if (!c) throw MujocoError("mj_copyModel failed");
+  return ModelPtr(c);
+}
+
 DataPtr makeData(const mjModel* m) {
   mjData* d = mj_makeData(m);
   if (!d) throw MujocoError("mj_makeData failed");

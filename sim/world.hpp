@@ -38,6 +38,9 @@ ModelPtr loadModel(const std::string& path);
 // folder is copied to a private temporary folder beside a small wrapper; errors name `where`.
 ModelPtr loadModelWithExtras(const std::string& basePath, const std::string& worldbodyXml,
                              const std::string& where);
+// An exact copy (mj_copyModel): for users that change a compiled model (move the card, switch
+// welds) without compiling it again.
+ModelPtr copyModel(const mjModel* m);
 DataPtr makeData(const mjModel* m);
 
 // Name lookups that throw InputError(model, "<kind> '<name>'", "not found").

@@ -42,7 +42,7 @@ TEST_F(ArmChainTest, PoseAndJacobianEqualMujocos) {
     randomQpos(rng);
     mj_kinematics(m, d);
     mj_comPos(m, d);
-    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
       const planner::ArmInfo& arm = robot_->arm(s);
       const auto k = arm.chain.evaluate(d->qpos, true);
       const sim::Pose truth = planner::toolPose(d, arm);
@@ -71,7 +71,7 @@ TEST_F(ArmChainTest, IkReachesPosesMujocoConfirms) {
   for (int i = 0; i < 100; ++i) {
     randomQpos(rng);
     mj_kinematics(m, d);
-    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
       const planner::ArmInfo& arm = robot_->arm(s);
       const sim::Pose target = planner::toolPose(d, arm);
       std::vector<double> q(d->qpos, d->qpos + m->nq);

@@ -1,4 +1,4 @@
-// Physics playback of plans (sim/executor) and the plan.json reader (sim/plan).
+// Physics playback of plans (exec/executor) and the plan.json reader (plan/plan).
 //
 // The plan played here is synthesised with MuJoCo on models/scene.xml, as a planner would make
 // it: right-arm damped-least-squares IK to a grasp of the ring's near-side tube (the side away
@@ -24,12 +24,14 @@
 #include <vector>
 
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
-#include "sim/plan.hpp"
+#include "exec/executor.hpp"
+#include "plan/plan.hpp"
 #include "sim/world.hpp"
 
 namespace fs = std::filesystem;
 using namespace tangle::sim;
+using namespace tangle::plan;
+using namespace tangle::exec;
 using nlohmann::json;
 using tangle::InputError;
 
@@ -220,7 +222,7 @@ class PlanBuilder {
 
  private:
   void sample(const std::string& phase) {
-    plan_.samples.push_back({t_, q_, ring_, held_ ? Holder::Right : Holder::None, phase});
+    plan_.samples.push_back({t_, q_, ring_, held_ ? Holder::Right : Holder::None, parseName<Phase>(phase, "test", "phase")});
   }
 
   ModelPtr model_;
@@ -360,6 +362,32 @@ TEST(planReader, SynthesisedPlanRoundTripsThroughJson) {
   }
   EXPECT_EQ(q.events[0].type, EventType::Grasp);
   EXPECT_EQ(q.events[1].type, EventType::Release);
+}
+
+// A replanned plan starts where execution stood: held by the right gripper (its grasp 7). Its
+// holding sequence is checked from that state, not from an unheld ring.
+TEST(planReader, ReplannedPlanIsCheckedFromTheHoldingState) {
+  Plan p = cachedPlan();
+  ASSERT_EQ(p.events.size(), 2u);
+  const double tGrasp = p.events[0].t;
+  size_t first = 0;
+  while (first < p.samples.size() && p.samples[first].t <= tGrasp + 1e-9) ++first;
+  p.samples.erase(p.samples.begin(), p.samples.begin() + static_cast<std::ptrdiff_t>(first));
+  p.events.erase(p.events.begin());
+  p.startRing = p.samples.front().ring;
+  try {
+    validatePlan(p, "replanned");
+    ADD_FAILURE() << "a release with nothing held was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not hold the ring"), std::string::npos) << e.what();
+  }
+  CheckOptions o;
+  o.initial.apply(EventType::Grasp, Arm::Right, 7);
+  EXPECT_NO_THROW(validatePlan(p, "replanned", o));
+  // Held by the left one instead: the samples say right.
+  CheckOptions left;
+  left.initial.apply(EventType::Grasp, Arm::Left, 7);
+  EXPECT_THROW(validatePlan(p, "replanned", left), InputError);
 }
 
 TEST(planReader, MinimalFixtureIsValid) {
@@ -563,7 +591,7 @@ TEST(executeCommand, PassingAndFailingRuns) {
   Plan p = cachedPlan();
   while (p.samples.back().t > 1.0) p.samples.pop_back();
   p.events.clear();
-  p.startSupport = p.goalSupport = RingSupport::Resting;
+  p.startSupport = p.goalSupport = Support::Resting;
   const fs::path bad = tempDir("bad");
   writeRunDir(bad, p);
   EXPECT_EQ(runTangle("execute '" + bad.string() + "'", &out), 1) << out;

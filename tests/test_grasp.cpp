@@ -33,7 +33,7 @@ class GraspSetTest : public testutil::SceneRobotTest {
   };
   // The ring placed in arm s's gripper at grasp g (arm at its "side" keyframe, fingers at
   // `finger`): which gripper bodies it touches.
-  Touch place(planner::Side s, const planner::Grasp& g, double finger) {
+  Touch place(plan::Arm s, const planner::Grasp& g, double finger) {
     const mjModel* m = model_.get();
     mjData* d = data_.get();
     const int home = mj_name2id(m, mjOBJ_KEY, "home");
@@ -108,8 +108,8 @@ TEST_F(GraspSetTest, TwentyFourDistinctGraspsPerArm) {
 // All 48 (arm, grasp) pairs: open, the tube sits free between the fingers; closed, both finger
 // tips press on it (by the 1 mm squeeze, no deeper) and nothing else of the gripper touches it.
 TEST_F(GraspSetTest, TubeSitsBetweenTheFingerPadsForBothArms) {
-  for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
-    const std::string p = s == planner::Side::Right ? "r_" : "l_";
+  for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
+    const std::string p = s == plan::Arm::Right ? "r_" : "l_";
     const int leftTip = mj_name2id(model_.get(), mjOBJ_BODY, (p + "gripper_l_finger_tip_link").c_str());
     const int rightTip = mj_name2id(model_.get(), mjOBJ_BODY, (p + "gripper_r_finger_tip_link").c_str());
     ASSERT_GE(leftTip, 0);
@@ -132,7 +132,7 @@ TEST_F(GraspSetTest, TubeSitsBetweenTheFingerPadsForBothArms) {
 TEST_F(GraspSetTest, AGraspOffTheTubeHoldsNothing) {
   planner::Grasp off = grasps_[0];
   off.ringToTool.p -= 0.03 * (off.ringToTool.q * Eigen::Vector3d::UnitX());
-  EXPECT_TRUE(place(planner::Side::Right, off, off.closedFinger).bodies.empty());
+  EXPECT_TRUE(place(plan::Arm::Right, off, off.closedFinger).bodies.empty());
 }
 
 }  // namespace

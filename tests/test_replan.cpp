@@ -22,7 +22,7 @@
 #include "planner/manipulation/two_level.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
+#include "exec/executor.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -110,23 +110,23 @@ TEST(CardShift, RecoversAndReachesTheMovedGoal) {
 }
 
 TEST(Disturbance, ParsesAndRejects) {
-  const auto d = tangle::sim::parseDisturbance("t=4.5,target=ring,dx=0.01,dz=-0.002");
+  const auto d = tangle::exec::parseDisturbance("t=4.5,target=ring,dx=0.01,dz=-0.002");
   EXPECT_DOUBLE_EQ(d.t, 4.5);
-  EXPECT_EQ(d.target, tangle::sim::DisturbanceSpec::Target::Ring);
+  EXPECT_EQ(d.target, tangle::exec::DisturbanceSpec::Target::Ring);
   EXPECT_DOUBLE_EQ(d.offset.x(), 0.01);
   EXPECT_DOUBLE_EQ(d.offset.y(), 0.0);
   EXPECT_DOUBLE_EQ(d.offset.z(), -0.002);
-  const auto f = tangle::sim::parseDisturbance("frac=0.4,target=card,dy=0.01");
+  const auto f = tangle::exec::parseDisturbance("frac=0.4,target=card,dy=0.01");
   EXPECT_LT(f.t, 0);
   EXPECT_DOUBLE_EQ(f.fraction, 0.4);
-  EXPECT_EQ(f.target, tangle::sim::DisturbanceSpec::Target::Card);
-  const auto s = tangle::sim::parseDisturbance("frac=0.5,target=ring,slip=-0.01");
+  EXPECT_EQ(f.target, tangle::exec::DisturbanceSpec::Target::Card);
+  const auto s = tangle::exec::parseDisturbance("frac=0.5,target=ring,slip=-0.01");
   EXPECT_TRUE(s.bySlip);
   EXPECT_DOUBLE_EQ(s.slip, -0.01);
   for (const char* bad : {"", "t=1", "target=ring", "t=x,target=ring", "t=1,target=cup", "t=1,target=ring,dw=1",
                           "t=-1,target=ring", "frac=2,target=ring", "t=1,target=ring,dx=0.5", "t=1,,target=ring",
                           "t=1,target=card,slip=0.01", "t=1,target=ring,slip=0.01,dx=0.01", "t=1,target=ring,slip=1"})
-    EXPECT_THROW(tangle::sim::parseDisturbance(bad), tangle::InputError) << bad;
+    EXPECT_THROW(tangle::exec::parseDisturbance(bad), tangle::InputError) << bad;
 }
 
 TEST(Disturbance, BadSpecIsExitCode2) {
@@ -149,8 +149,8 @@ TEST(Disturbance, PushStopsAtContact) {
   o.seed = 1;
   o.savedSceneXml = (out / "scene.xml").string();
   const auto solved = tangle::planner::solveTwoLevel(s, o);
-  ASSERT_TRUE(solved.success) << solved.failure;
-  tangle::sim::Plan plan = tangle::planner::toPlan(solved, s, "lazy", 1);
+  ASSERT_TRUE(solved.success()) << solved.report.failure;
+  tangle::plan::Plan plan = solved.plan;
   // Only the approach: up to the first grasp, with the ring still on its fixture.
   ASSERT_FALSE(plan.events.empty());
   const double tGrasp = plan.events.front().t;
@@ -161,13 +161,13 @@ TEST(Disturbance, PushStopsAtContact) {
   int stopped = 0;
   for (int axis = 0; axis < 3; ++axis) {
     for (double sign : {-1.0, 1.0}) {
-      tangle::sim::DisturbanceSpec ds;
+      tangle::exec::DisturbanceSpec ds;
       ds.t = 0.1;
-      ds.target = tangle::sim::DisturbanceSpec::Target::Ring;
+      ds.target = tangle::exec::DisturbanceSpec::Target::Ring;
       ds.offset[axis] = 0.05 * sign;
-      tangle::sim::ExecOptions eo;
+      tangle::exec::ExecOptions eo;
       eo.disturbances = {ds};
-      const auto r = tangle::sim::execute(plan, o.savedSceneXml, eo, nullptr);
+      const auto r = tangle::exec::execute(plan, o.savedSceneXml, eo, nullptr);
       const std::string what = "axis " + std::to_string(axis) + " sign " + std::to_string(sign);
       ASSERT_EQ(r.disturbancesApplied.size(), 1u) << what;
       const auto& a = r.disturbancesApplied[0];

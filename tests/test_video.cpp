@@ -16,7 +16,7 @@
 #include "render/png_writer.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
-#include "sim/plan.hpp"
+#include "plan/plan.hpp"
 #include "sim/world.hpp"
 
 namespace fs = std::filesystem;
@@ -99,8 +99,9 @@ double variance(const Image& img) {
 
 // A short honest run: both arms at `home` except the right shoulder pan turning 0.3 rad inward
 // over 1.5 s, the ring on its fixture; no grasp. Samples at the contract's step limits.
-tangle::sim::Plan shortPlan() {
+tangle::plan::Plan shortPlan() {
   using namespace tangle::sim;
+  using namespace tangle::plan;
   ModelPtr model = loadModel(kScene);
   const mjModel* m = model.get();
   DataPtr data = makeData(m);
@@ -117,7 +118,7 @@ tangle::sim::Plan shortPlan() {
   for (int i = 0; i <= n; ++i) {
     std::vector<double> qi = q;
     qi[0] += 0.3 * i / n;
-    p.samples.push_back({1.5 * i / n, qi, p.startRing, Holder::None, "approach"});
+    p.samples.push_back({1.5 * i / n, qi, p.startRing, Holder::None, Phase::Approach});
   }
   return p;
 }
@@ -187,11 +188,11 @@ TEST(videoWriter, MissingFfmpegIsAClearInputError) {
 }
 
 TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
-  tangle::sim::FrameInfo f;
+  tangle::exec::FrameInfo f;
   f.problem = "TakeOut";
   f.time = 3.256;
   f.phase = "handoff";
-  f.holder = tangle::sim::Holder::Both;
+  f.holder = tangle::plan::Holder::Both;
   f.graspCount = 2;
   const auto lines = tangle::render::overlayLines(f);
   ASSERT_EQ(lines.size(), 4u);
@@ -202,17 +203,17 @@ TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
   // A hand-off's steps while the other gripper holds; the first approach (ring on its fixture)
   // and the final release (nobody holds any more) are not hand-offs.
   f.phase = "approach";
-  f.holder = tangle::sim::Holder::Right;
+  f.holder = tangle::plan::Holder::Right;
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: hand-off: approach (held: right)");
   f.phase = "release";
-  f.holder = tangle::sim::Holder::Left;
+  f.holder = tangle::plan::Holder::Left;
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: hand-off: release (held: left)");
-  f.holder = tangle::sim::Holder::None;
+  f.holder = tangle::plan::Holder::None;
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: release");
   f.phase = "approach";
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: approach");
   f.phase = "retreat";
-  f.holder = tangle::sim::Holder::Right;
+  f.holder = tangle::plan::Holder::Right;
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: retreat (held: right)");
 }
 
@@ -223,8 +224,8 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
     char err[512] = "";
     ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
   }
-  const tangle::sim::Plan plan = shortPlan();
-  tangle::sim::writePlan((dir / "plan.json").string(), plan);
+  const tangle::plan::Plan plan = shortPlan();
+  tangle::plan::writePlan((dir / "plan.json").string(), plan);
   // A stale frame from an earlier, longer render must not survive.
   fs::create_directories(dir / "frames");
   std::ofstream(dir / "frames" / "frame_00999.png") << "old";
@@ -271,7 +272,7 @@ TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
     char err[512] = "";
     ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
   }
-  tangle::sim::writePlan((dir / "plan.json").string(), shortPlan());
+  tangle::plan::writePlan((dir / "plan.json").string(), shortPlan());
   int rc = -1;
   std::string out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) +
                                 " --size 160x120 --fps 10 --camera nosuchcam 2>&1",

@@ -123,7 +123,7 @@ namespace {
 
 // The arm's joint space around `start` (continuous joints in a window of +-pi around their
 // start value) with the scene of `state` for validity.
-ob::SpaceInformationPtr armSpace(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+ob::SpaceInformationPtr armSpace(const ManipWorld& w, Arm side, const std::vector<double>& state, const ArmQ& start,
                                  std::uint64_t seed) {
   const ArmInfo& arm = w.robot().arm(side);
   auto space = std::make_shared<ob::RealVectorStateSpace>(7);
@@ -165,7 +165,7 @@ std::vector<ArmQ> densify(const std::vector<ArmQ>& way) {
 
 }  // namespace
 
-ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+ArmPlan planArmMotion(const ManipWorld& w, Arm side, const std::vector<double>& state, const ArmQ& start,
                       const ArmQ& goalIn, const ob::PlannerTerminationCondition& ptc, std::uint64_t seed) {
   ArmPlan out;
   const auto t0 = Clock::now();
@@ -213,7 +213,7 @@ ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>&
   return out;
 }
 
-ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
+ArmPlan simplifyArmMotion(const ManipWorld& w, Arm side, const std::vector<double>& state,
                           const std::vector<ArmQ>& waypoints, std::uint64_t seed) {
   ArmPlan out;
   out.ok = true;
@@ -237,7 +237,7 @@ ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<doub
   return out;
 }
 
-std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vector<double> state,
+std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Arm side, std::vector<double> state,
                            const Eigen::Vector3d& dir, double minDist, double maxDist, bool touchRing) {
   const mjModel* m = w.model();
   const ArmInfo& arm = w.robot().arm(side);

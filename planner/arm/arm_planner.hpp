@@ -36,20 +36,20 @@ struct ArmPlan {
 // so the output is already unwrapped. `seed` seeds this plan's own random stream (and its
 // simplification's): the result depends on it and the scene alone. The path is RRTConnect's
 // own (the search may discard it); simplifyArmMotion later shortens the motions that are kept.
-ArmPlan planArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state, const ArmQ& start,
+ArmPlan planArmMotion(const ManipWorld& w, Arm side, const std::vector<double>& state, const ArmQ& start,
                       const ArmQ& goal, const ompl::base::PlannerTerminationCondition& ptc, std::uint64_t seed);
 
 // OMPL's reduceVertices + shortcutPath on a planned motion's waypoints, in the scene of
 // `state` (as planArmMotion saw it), drawing from `seed`'s stream; the result is densified
 // like planArmMotion's. Safe to run for several motions at once.
-ArmPlan simplifyArmMotion(const ManipWorld& w, Side side, const std::vector<double>& state,
+ArmPlan simplifyArmMotion(const ManipWorld& w, Arm side, const std::vector<double>& state,
                           const std::vector<ArmQ>& waypoints, std::uint64_t seed);
 
 // Straight line of the tool from its pose at `state` along `dirInTool` (unit, in the tool's own
 // frame; x is the approach axis): IK every 1 mm, states checked at 0.5 mm clearance for the
 // moving arm every kFineSweepStep. It goes at least `minDist` and then on until a state is clear
 // by the transit clearance (where a free motion may start), at most `maxDist`. Empty on failure.
-std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Side side, std::vector<double> state,
+std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Arm side, std::vector<double> state,
                            const Eigen::Vector3d& dirInTool, double minDist, double maxDist, bool touchRing);
 
 }  // namespace tangle::planner

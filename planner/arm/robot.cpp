@@ -15,10 +15,10 @@ const char* kFingerJoints[4] = {"gripper_l_finger_joint", "gripper_l_finger_tip_
 }  // namespace
 
 Robot::Robot(const mjModel* m, const std::string& where) : m_(m) {
-  for (Side s : {Side::Right, Side::Left}) {
-    ArmInfo& a = arms_[static_cast<int>(s)];
+  for (Arm s : {Arm::Right, Arm::Left}) {
+    ArmInfo& a = arms_[static_cast<std::size_t>(plan::index(s))];
     a.side = s;
-    const std::string p = s == Side::Right ? "r_" : "l_";
+    const std::string p = s == Arm::Right ? "r_" : "l_";
     for (int i = 0; i < 7; ++i) {
       const int j = sim::requireId(m, mjOBJ_JOINT, p + kArmJoints[i], where);
       a.joint[i] = j;
@@ -49,23 +49,23 @@ double Robot::fingerAngleForGap(double gap) {
   return 0.5 * (lo + hi);
 }
 
-std::array<double, 7> Robot::getArm(const std::vector<double>& qpos, Side s) const {
+std::array<double, 7> Robot::getArm(const std::vector<double>& qpos, Arm s) const {
   std::array<double, 7> q{};
   for (int i = 0; i < 7; ++i) q[i] = qpos[arm(s).qposAdr[i]];
   return q;
 }
 
-void Robot::setArm(std::vector<double>& qpos, Side s, const std::array<double, 7>& q) const {
+void Robot::setArm(std::vector<double>& qpos, Arm s, const std::array<double, 7>& q) const {
   for (int i = 0; i < 7; ++i) qpos[arm(s).qposAdr[i]] = q[i];
 }
 
-void Robot::setFingers(std::vector<double>& qpos, Side s, double angle) const {
+void Robot::setFingers(std::vector<double>& qpos, Arm s, double angle) const {
   for (int adr : arm(s).fingerQposAdr) qpos[adr] = angle;
 }
 
-double Robot::fingers(const std::vector<double>& qpos, Side s) const { return qpos[arm(s).fingerQposAdr[0]]; }
+double Robot::fingers(const std::vector<double>& qpos, Arm s) const { return qpos[arm(s).fingerQposAdr[0]]; }
 
-std::array<double, 7> Robot::keyArm(const std::string& key, Side s) const {
+std::array<double, 7> Robot::keyArm(const std::string& key, Arm s) const {
   const int k = sim::requireId(m_, mjOBJ_KEY, key, "scene");
   std::array<double, 7> q{};
   for (int i = 0; i < 7; ++i) q[i] = m_->key_qpos[k * m_->nq + arm(s).qposAdr[i]];
@@ -74,19 +74,19 @@ std::array<double, 7> Robot::keyArm(const std::string& key, Side s) const {
 
 std::vector<std::string> Robot::planJointNames() const {
   std::vector<std::string> names;
-  for (Side s : {Side::Right, Side::Left})
+  for (Arm s : {Arm::Right, Arm::Left})
     for (int j : arm(s).joint) names.push_back(mj_id2name(m_, mjOBJ_JOINT, j));
-  for (Side s : {Side::Right, Side::Left})
+  for (Arm s : {Arm::Right, Arm::Left})
     for (int i = 0; i < 4; ++i)
-      names.push_back(std::string(s == Side::Right ? "r_" : "l_") + kFingerJoints[i]);
+      names.push_back(std::string(s == Arm::Right ? "r_" : "l_") + kFingerJoints[i]);
   return names;
 }
 
 std::vector<int> Robot::planQposAdr() const {
   std::vector<int> adr;
-  for (Side s : {Side::Right, Side::Left})
+  for (Arm s : {Arm::Right, Arm::Left})
     for (int a : arm(s).qposAdr) adr.push_back(a);
-  for (Side s : {Side::Right, Side::Left})
+  for (Arm s : {Arm::Right, Arm::Left})
     for (int a : arm(s).fingerQposAdr) adr.push_back(a);
   return adr;
 }

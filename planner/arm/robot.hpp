@@ -7,17 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "plan/holding.hpp"
 #include "planner/arm/arm_chain.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::planner {
 
-enum class Side { Right = 0, Left = 1 };
-inline Side other(Side s) { return s == Side::Right ? Side::Left : Side::Right; }
-inline const char* sideName(Side s) { return s == Side::Right ? "right" : "left"; }
+// The plan's arm (plan/vocabulary.hpp); plan::index, plan::other and plan::name go with it.
+using plan::Arm;
 
 struct ArmInfo {
-  Side side;
+  Arm side;
   std::array<int, 7> joint{}, qposAdr{}, dofAdr{};
   std::array<double, 7> lower{}, upper{};
   std::array<bool, 7> continuous{};
@@ -34,19 +34,19 @@ class Robot {
   // Resolves the arms in `m`; throws InputError(where, ...) naming a missing joint/site/body.
   Robot(const mjModel* m, const std::string& where);
 
-  const ArmInfo& arm(Side s) const { return arms_[static_cast<int>(s)]; }
+  const ArmInfo& arm(Arm s) const { return arms_[static_cast<std::size_t>(plan::index(s))]; }
   // Finger angle that leaves the pads on a tube of `diameter` (m), and fully open.
   static double fingerAngleForGap(double gap);
   // Open enough to pass a 12 mm tube with ~2 cm to spare a side (~0.055 m between the pads),
   // not wide open: fully open fingers sweep into the card when a grasp is near it.
   static constexpr double kFingerOpen = 0.3;
 
-  std::array<double, 7> getArm(const std::vector<double>& qpos, Side s) const;
-  void setArm(std::vector<double>& qpos, Side s, const std::array<double, 7>& q) const;
-  void setFingers(std::vector<double>& qpos, Side s, double angle) const;
-  double fingers(const std::vector<double>& qpos, Side s) const;
+  std::array<double, 7> getArm(const std::vector<double>& qpos, Arm s) const;
+  void setArm(std::vector<double>& qpos, Arm s, const std::array<double, 7>& q) const;
+  void setFingers(std::vector<double>& qpos, Arm s, double angle) const;
+  double fingers(const std::vector<double>& qpos, Arm s) const;
   // Arm joints of a named keyframe ("side", "tucked", "home").
-  std::array<double, 7> keyArm(const std::string& key, Side s) const;
+  std::array<double, 7> keyArm(const std::string& key, Arm s) const;
   // Names of the joints in plan.json's q: 14 arm joints (right, left) then 8 finger joints.
   std::vector<std::string> planJointNames() const;
   std::vector<int> planQposAdr() const;

@@ -5,7 +5,7 @@
 
 namespace tangle::planner {
 
-bool graspIk(const ManipWorld& w, mjData* d, Side arm, const Grasp& g, const sim::Pose& ring, std::vector<double>& state) {
+bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim::Pose& ring, std::vector<double>& state) {
   const mjModel* m = w.model();
   mju_copy(d->qpos, state.data(), m->nq);
   IkOptions o;
@@ -15,7 +15,7 @@ bool graspIk(const ManipWorld& w, mjData* d, Side arm, const Grasp& g, const sim
   return true;
 }
 
-FollowResult followPath(const ManipWorld& w, mjData* d, Side holder, const Grasp& g, const std::vector<sim::Pose>& path,
+FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp& g, const std::vector<sim::Pose>& path,
                         int from, int to, std::vector<double> state) {
   const mjModel* m = w.model();
   const ArmInfo& arm = w.robot().arm(holder);

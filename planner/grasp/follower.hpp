@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "plan/plan.hpp"
 #include "planner/grasp/ik.hpp"
 #include "planner/manipulation/manip_world.hpp"
 
@@ -12,8 +13,8 @@ namespace tangle::planner {
 
 using ArmQ = std::array<double, 7>;
 
-// A per-step joint change above this is a "jump" (the plan's own bound between samples).
-inline constexpr double kMaxFollowJointStep = 0.02;
+// A per-step joint change above this is a "jump": the plan's own bound between samples.
+inline constexpr double kMaxFollowJointStep = plan::kMaxJointStep;
 
 struct FollowResult {
   int last = -1;            // last path index held (>= from when the start itself is valid)
@@ -23,11 +24,11 @@ struct FollowResult {
 
 // `state` is the full qpos at path[from] with the holder arm already at its grasp configuration
 // (its fingers closed) and the other arm where it will stay. Follows up to index `to` (inclusive).
-FollowResult followPath(const ManipWorld& w, mjData* d, Side holder, const Grasp& g,
+FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp& g,
                         const std::vector<sim::Pose>& path, int from, int to, std::vector<double> state);
 
 // IK for grasp `g` on the ring at `ring` (world), seeded from the arm's values in `state`.
 // On success writes the arm configuration into `state` and returns true.
-bool graspIk(const ManipWorld& w, mjData* d, Side arm, const Grasp& g, const sim::Pose& ring, std::vector<double>& state);
+bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim::Pose& ring, std::vector<double>& state);
 
 }  // namespace tangle::planner

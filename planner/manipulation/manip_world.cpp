@@ -6,19 +6,13 @@
 
 namespace tangle::planner {
 
-ManipWorld::ManipWorld(const Scenario& s, const std::string& savedXml) {
-  if (s.obstacles.empty()) {
-    model_ = sim::loadModel(s.sceneModel);
-  } else {
-    sim::ModelPtr plain = sim::loadModel(s.sceneModel);
-    const sim::Pose card = s.hasCardPose ? s.cardPose : sim::Puzzle::find(plain.get(), s.sceneModel).cardPose(plain.get());
-    model_ = sim::loadModelWithExtras(s.sceneModel, obstacleXml(s, card), s.path);
-  }
+ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* cardPose, const std::string& savedXml)
+    : model_(std::move(scene)) {
   puzzle_ = sim::Puzzle::find(model_.get(), s.sceneModel);
   if (!s.camera.empty() && mj_name2id(model_.get(), mjOBJ_CAMERA, s.camera.c_str()) < 0)
     throw InputError(s.path, "camera", "the scene has no camera named '" + s.camera + "'");
-  if (s.hasCardPose)
-    s.cardPose.toMujoco(model_->body_pos + 3 * puzzle_.cardBody, model_->body_quat + 4 * puzzle_.cardBody);
+  // The card is a static child of the world: moving it is a change of its body pose.
+  if (cardPose) cardPose->toMujoco(model_->body_pos + 3 * puzzle_.cardBody, model_->body_quat + 4 * puzzle_.cardBody);
   card_ = puzzle_.cardPose(model_.get());
   if (!savedXml.empty()) {
     char err[512] = "";
@@ -35,11 +29,11 @@ ManipWorld::ManipWorld(const Scenario& s, const std::string& savedXml) {
   const std::vector<int> ring{puzzle_.ringBody};
   for (int h = 0; h < 4; ++h) {
     sim::ContactAllowance a(model_.get());
-    if (h == 0 || h == 2) a.allow(robot_->arm(Side::Right).gripperBodies, ring);
-    if (h == 1 || h == 2) a.allow(robot_->arm(Side::Left).gripperBodies, ring);
+    if (h == 0 || h == 2) a.allow(robot_->arm(Arm::Right).gripperBodies, ring);
+    if (h == 1 || h == 2) a.allow(robot_->arm(Arm::Left).gripperBodies, ring);
     followAllow_.push_back(std::move(a));
   }
-  for (Side side : {Side::Right, Side::Left}) {
+  for (Arm side : {Arm::Right, Arm::Left}) {
     const auto& moving = robot_->arm(side).armBodies;
     std::vector<int> rest;
     for (int b = 0; b < model_->nbody; ++b)
@@ -53,13 +47,13 @@ ManipWorld::ManipWorld(const Scenario& s, const std::string& savedXml) {
   }
 }
 
-sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::optional<Side> holder, bool both) const {
-  const int h = both ? 2 : holder ? static_cast<int>(*holder) : 3;
+sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool both) const {
+  const int h = both ? 2 : holder ? plan::index(*holder) : 3;
   return follow_->check(qpos, &followAllow_[h]);
 }
 
-sim::CheckResult ManipWorld::checkTransit(const std::vector<double>& qpos, Side moving, bool touchRing, bool fine) const {
-  return (fine ? follow_ : transit_)->check(qpos, &transitAllow_[2 * static_cast<int>(moving) + (touchRing ? 1 : 0)]);
+sim::CheckResult ManipWorld::checkTransit(const std::vector<double>& qpos, Arm moving, bool touchRing, bool fine) const {
+  return (fine ? follow_ : transit_)->check(qpos, &transitAllow_[2 * plan::index(moving) + (touchRing ? 1 : 0)]);
 }
 
 }  // namespace tangle::planner

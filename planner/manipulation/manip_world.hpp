@@ -23,9 +23,11 @@ inline constexpr double kTransitClearance = 0.003;
 
 class ManipWorld {
  public:
-  // Loads the scenario's scene; writes the compiled model to `savedXml` if given (the exact model
-  // the plan is made on, via mj_saveLastXML — call before loading any other model).
-  explicit ManipWorld(const Scenario& s, const std::string& savedXml = "");
+  // Takes the scenario's compiled scene (planner/scene_models.hpp; obstacles in it) and puts the
+  // card at `cardPose` (world; null: where the model has it). Writes the model to `savedXml` if
+  // given (the exact model the plan is made on, via mj_saveLastXML: MuJoCo must have parsed
+  // nothing since the scene).
+  ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* cardPose, const std::string& savedXml = "");
 
   const mjModel* model() const { return model_.get(); }
   const Robot& robot() const { return *robot_; }
@@ -38,12 +40,12 @@ class ManipWorld {
   sim::DataPtr scratchData() const { return sim::makeData(follow_->model()); }
 
   // Follow checks: everything at 0.5 mm clearance except the holding gripper(s) and the ring.
-  sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Side> holder, bool bothHold = false) const;
+  sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool bothHold = false) const;
   // Free motion of `moving`: only pairs involving its arm bodies count (the rest is static and was
   // checked when it got there), at 3 mm clearance; `touchRing` lets its gripper touch the ring.
   // `fine`: 0.5 mm clearance, for tool-frame lines stepped 0.5 mm (approach / back-off), where
   // the gripper must come close to the card and the ring.
-  sim::CheckResult checkTransit(const std::vector<double>& qpos, Side moving, bool touchRing = false,
+  sim::CheckResult checkTransit(const std::vector<double>& qpos, Arm moving, bool touchRing = false,
                                 bool fine = false) const;
   std::string describeFollow(const sim::CheckResult& r) const { return follow_->describe(r); }
   std::string describeTransit(const sim::CheckResult& r) const { return transit_->describe(r); }

@@ -1,0 +1,224 @@
+#include "exec/executor.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "exec/constraints.hpp"
+#include "exec/disturbance.hpp"
+#include "exec/measurements.hpp"
+#include "exec/replanning.hpp"
+#include "exec/scene.hpp"
+#include "exec/servos.hpp"
+#include "sim/error.hpp"
+#include "sim/world.hpp"
+
+namespace tangle::exec {
+namespace {
+
+void checkOptions(const ExecOptions& o) {
+  if (!(o.frameRate > 0) || !std::isfinite(o.frameRate))
+    throw InputError("execute", "frame rate", "must be a positive number");
+  if (!(o.settleTime >= 0) || !std::isfinite(o.settleTime))
+    throw InputError("execute", "settle time", "must be a non-negative number");
+}
+
+// The plan (its step bounds are the planner's business, not playback's) and the options.
+const plan::Plan& checked(const plan::Plan& p, const ExecOptions& o) {
+  plan::CheckOptions check;
+  check.checkSteps = false;
+  validatePlan(p, p.path.empty() ? std::string("plan") : p.path, check);
+  checkOptions(o);
+  return p;
+}
+
+std::unique_ptr<RingConstraints> makeConstraints(const ExecOptions& o, mjModel* m, const ExecScene& scene,
+                                                 const std::string& where) {
+  if (o.constraints) return o.constraints(m, scene, where);
+  return std::make_unique<WeldConstraints>(m, scene, where);
+}
+
+// One playback: the executor's own model and data, the plan as it is played (replans splice
+// into it), and the parts that act at every step.
+class Playback {
+ public:
+  Playback(const plan::Plan& original, const std::string& sceneXml, const ExecOptions& o, FrameSink* sink)
+      : o_(o),
+        sink_(sink),
+        plan_(checked(original, o)),
+        model_(sim::loadModel(sceneXml)),
+        m_(model_.get()),
+        data_(sim::makeData(m_)),
+        d_(data_.get()),
+        scene_(m_, sceneXml),
+        servos_(m_, plan_.joints, o.velocityFeedforward, sceneXml),
+        constraints_(makeConstraints(o, m_, scene_, sceneXml)),
+        disturbances_(o.disturbances, original.duration(), o.disturbanceClearance),
+        replanning_(o.replanner, o.replanning),
+        measurements_(servos_.all().size()),
+        dt_(m_->opt.timestep) {
+    r_.plan = plan_.path;
+    r_.model = sceneXml;
+    r_.problem = plan_.problem;
+    r_.options = o;
+    r_.options.constraints = nullptr;
+    r_.options.disturbance = nullptr;
+    r_.options.replanner = nullptr;
+    r_.timestep = dt_;
+    startState();
+    planEnd();
+  }
+
+  ExecutionResult run() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    for (long step = 0; step <= nSteps_; ++step) {
+      const double t = static_cast<double>(step) * dt_;
+      d_->time = t;
+      playEventsDue(replanning_.referenceTime(t));
+      disturbances_.applyDue(t, {m_, d_, scene_, *constraints_, servos_}, hold_.holder, plan_, nextSample_,
+                             [&](std::string why) { replanning_.request(t, std::move(why)); });
+      if (replanning_.due(t, d_, scene_)) replanNow(t);
+      servos_.follow(plan_, replanning_.referenceTime(t), replanning_.pending());
+      servos_.command(d_);
+      mj_step1(m_, d_);  // positions, velocities, contacts, qfrc_bias at time t
+      measurements_.step(t, m_, d_, servos_, scene_, *constraints_, hold_.holder);
+      checkSamplesDue(t);
+      frameDue(t);
+      if (step == nSteps_) break;  // the last state is measured, not advanced
+      if (o_.gravityCompensation) servos_.compensateGravity(d_);
+      if (o_.disturbance) o_.disturbance(m_, d_, t);
+      mj_step2(m_, d_);
+      ++r_.steps;
+    }
+    if (sink_) sink_->finish();
+    r_.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return finish();
+  }
+
+ private:
+  // The home keyframe for unlisted joints, the plan's first sample, the start ring on its support.
+  void startState() {
+    const int home = mj_name2id(m_, mjOBJ_KEY, "home");
+    if (home >= 0) mj_resetDataKeyframe(m_, d_, home);
+    else mj_resetData(m_, d_);
+    servos_.place(d_, plan_.samples.front());
+    const int adr = scene_.puzzle.ringQposAdr;
+    plan_.startRing.toMujoco(d_->qpos + adr, d_->qpos + adr + 3);
+    mju_zero(d_->qvel, m_->nv);
+    mj_forward(m_, d_);
+    constraints_->start(d_, plan_.startSupport);
+  }
+
+  // The run lasts the plan and the settle time (again after a replan moved the plan's end).
+  void planEnd() {
+    tEnd_ = plan_.duration() + o_.settleTime;
+    nSteps_ = static_cast<long>(std::ceil(tEnd_ / dt_ - 1e-9));
+    frameCount_ = static_cast<int>(std::floor(tEnd_ * o_.frameRate + 1e-9)) + 1;
+  }
+
+  // Events due at plan time tRef act from this step on (fresh kinematics for the anchors).
+  void playEventsDue(double tRef) {
+    const auto due = [&] { return nextEvent_ < plan_.events.size() && plan_.events[nextEvent_].t <= tRef + 1e-9; };
+    if (!due()) return;
+    mj_kinematics(m_, d_);
+    while (due()) {
+      const plan::Event& e = plan_.events[nextEvent_++];
+      hold_.apply(e.type, e.arm, e.grasp);
+      if (e.type == plan::EventType::Grasp) {
+        constraints_->grasp(d_, e.arm);
+        ++r_.grasps;
+      } else {
+        const bool last = hold_.holder == plan::Holder::None && nextEvent_ == plan_.events.size();
+        constraints_->release(d_, e.arm, last, plan_.goalSupport);
+        ++r_.releases;
+      }
+    }
+  }
+
+  // The state now, a new plan from it, spliced in at t; the run's end moves either way.
+  void replanNow(double t) {
+    replanning_.replan(t, m_, d_, scene_, hold_, plan_, servos_.segment(), nextEvent_);
+    planEnd();
+    nextSample_ = servos_.segment() + 1;
+  }
+
+  // The ring against the plan's samples due by t. Off the plan (a disturbance): replan from here
+  // once the ring has settled; what the disturbance did until then is not held against the run.
+  void checkSamplesDue(double t) {
+    while (nextSample_ < plan_.samples.size() && plan_.samples[nextSample_].t <= t + 1e-9) {
+      const sim::Pose ring = bodyPose(d_, scene_.puzzle.ringBody);
+      const plan::Sample& s = plan_.samples[nextSample_];
+      const double dp = (ring.p - s.ring.p).norm(), da = sim::angleBetween(ring.q, s.ring.q);
+      if (dp > o_.replanPosition || da > o_.replanAngle)
+        replanning_.request(t, "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) +
+                                   " rad off the plan at sample " + std::to_string(nextSample_));
+      if (!replanning_.pending()) measurements_.ringAtSample(ring, s, static_cast<int>(nextSample_));
+      ++nextSample_;
+    }
+  }
+
+  void frameDue(double t) {
+    if (!sink_ || nextFrame_ >= frameCount_ || t < nextFrame_ / o_.frameRate - 1e-9) return;
+    FrameInfo fi;
+    fi.m = m_;
+    fi.d = d_;
+    fi.problem = plan_.problem;
+    fi.time = t;
+    fi.duration = tEnd_;
+    fi.phase = plan::nameString(plan_.samples[servos_.segment()].phase);
+    fi.holder = hold_.holder;
+    fi.graspCount = r_.grasps;
+    fi.frameIndex = nextFrame_;
+    fi.frameCount = frameCount_;
+    sink_->frame(fi);
+    ++nextFrame_;
+  }
+
+  ExecutionResult finish() {
+    r_.samples = static_cast<int>(plan_.samples.size());
+    r_.events = static_cast<int>(plan_.events.size());
+    r_.goalRing = plan_.goalRing;
+    r_.simTime = static_cast<double>(r_.steps) * dt_;
+    r_.frames = nextFrame_;
+    mj_forward(m_, d_);
+    r_.finalRing = bodyPose(d_, scene_.puzzle.ringBody);
+    r_.finalPositionError = (r_.finalRing.p - plan_.goalRing.p).norm();
+    r_.finalAngleError = sim::angleBetween(r_.finalRing.q, plan_.goalRing.q);
+    static_cast<Measured&>(r_) = measurements_.finish(servos_, plan_);
+    r_.reasons = verdict(r_, r_.finalPositionError, r_.finalAngleError, o_, m_, d_);
+    r_.passed = r_.reasons.empty();
+    r_.replans = replanning_.records();
+    r_.disturbancesApplied = disturbances_.applied();
+    r_.executed = std::move(plan_);
+    return std::move(r_);
+  }
+
+  const ExecOptions& o_;
+  FrameSink* sink_;
+  plan::Plan plan_;
+  sim::ModelPtr model_;
+  mjModel* m_;
+  sim::DataPtr data_;
+  mjData* d_;
+  ExecScene scene_;
+  Servos servos_;
+  std::unique_ptr<RingConstraints> constraints_;
+  Disturbances disturbances_;
+  Replanning replanning_;
+  Measurements measurements_;
+  plan::Hold hold_;
+  ExecutionResult r_;
+  double dt_, tEnd_ = 0;
+  long nSteps_ = 0;
+  int frameCount_ = 0, nextFrame_ = 0;
+  size_t nextEvent_ = 0, nextSample_ = 0;
+};
+
+}  // namespace
+
+ExecutionResult execute(const plan::Plan& plan, const std::string& sceneXml, const ExecOptions& options,
+                        FrameSink* sink) {
+  return Playback(plan, sceneXml, options, sink).run();
+}
+
+}  // namespace tangle::exec

@@ -1,0 +1,106 @@
+#include "exec/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tangle::exec {
+
+void Measurements::step(double t, const mjModel* m, const mjData* d, const Servos& servos, const ExecScene& scene,
+                        const RingConstraints& constraints, plan::Holder holder) {
+  const auto& all = servos.all();
+  for (size_t k = 0; k < all.size(); ++k) {
+    const double err = std::abs(d->qpos[all[k].qposAdr] - servos.reference(k));
+    if (err > jointMax_[k]) {
+      jointMax_[k] = err;
+      jointMaxTime_[k] = t;
+    }
+    groupSq_[all[k].group] += err * err;
+    ++groupN_[all[k].group];
+  }
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.dist >= 0) continue;
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    if (constraints.contactAllowed(b1, b2, holder)) continue;
+    const double depth = -con.dist;
+    int c1 = scene.category[static_cast<size_t>(b1)], c2 = scene.category[static_cast<size_t>(b2)];
+    if (c1 > c2) std::swap(c1, c2);
+    double& slot = byCategory_[{c1, c2}];
+    slot = std::max(slot, depth);
+    if (depth > m_.maxPenetration) {
+      m_.maxPenetration = depth;
+      m_.penetrationTime = t;
+      m_.penetrationPair = geomLabel(m, con.geom1) + " vs " + geomLabel(m, con.geom2);
+    }
+  }
+}
+
+void Measurements::ringAtSample(const sim::Pose& ring, const plan::Sample& s, int index) {
+  const double dp = (ring.p - s.ring.p).norm(), da = sim::angleBetween(ring.q, s.ring.q);
+  if (dp > m_.ringDeviation) {
+    m_.ringDeviation = dp;
+    m_.ringDeviationSample = index;
+  }
+  if (da > m_.ringDeviationAngle) {
+    m_.ringDeviationAngle = da;
+    m_.ringDeviationAngleSample = index;
+  }
+}
+
+Measured Measurements::finish(const Servos& servos, const plan::Plan& p) const {
+  Measured r = m_;
+  for (const auto& [k, v] : byCategory_)
+    r.penetrationByCategory.emplace_back(std::string(categoryName(k.first)) + "-" + categoryName(k.second), v);
+  const auto& all = servos.all();
+  for (int g = 0; g < 4; ++g) {
+    GroupTracking gt;
+    gt.group = Servos::kGroupNames[g];
+    bool any = false;
+    for (size_t k = 0; k < all.size(); ++k) {
+      if (all[k].group != g) continue;
+      any = true;
+      if (gt.worstJoint.empty() || jointMax_[k] > gt.maxError) {
+        gt.maxError = jointMax_[k];
+        gt.worstJoint = p.joints[static_cast<size_t>(all[k].planIndex)];
+        gt.worstTime = jointMaxTime_[k];
+      }
+    }
+    if (!any) continue;
+    gt.rmsError = groupN_[g] ? std::sqrt(groupSq_[g] / static_cast<double>(groupN_[g])) : 0.0;
+    r.tracking.push_back(gt);
+  }
+  for (size_t k = 0; k < all.size(); ++k)
+    r.jointMaxError.emplace_back(p.joints[static_cast<size_t>(all[k].planIndex)], jointMax_[k]);
+  return r;
+}
+
+std::vector<std::string> verdict(const Measured& r, double finalPositionError, double finalAngleError,
+                                 const VerdictLimits& o, const mjModel* m, const mjData* d) {
+  std::vector<std::string> reasons;
+  if (finalPositionError > o.maxFinalPosition)
+    reasons.push_back("final ring position " + fmt("%.2f", finalPositionError * 1e3) + " mm from the goal (max " +
+                      fmt("%.2f", o.maxFinalPosition * 1e3) + " mm)");
+  if (finalAngleError > o.maxFinalAngle)
+    reasons.push_back("final ring orientation " + fmt("%.4f", finalAngleError) + " rad from the goal (max " +
+                      fmt("%.4f", o.maxFinalAngle) + " rad)");
+  if (r.maxPenetration > o.maxPenetration)
+    reasons.push_back("penetration " + fmt("%.2f", r.maxPenetration * 1e3) + " mm at t = " +
+                      fmt("%.3f", r.penetrationTime) + " s: " + r.penetrationPair + " (max " +
+                      fmt("%.2f", o.maxPenetration * 1e3) + " mm)");
+  if (r.ringDeviation > o.maxRingDeviation)
+    reasons.push_back("ring " + fmt("%.2f", r.ringDeviation * 1e3) + " mm off the plan's ring path at sample " +
+                      std::to_string(r.ringDeviationSample) + " (max " + fmt("%.2f", o.maxRingDeviation * 1e3) +
+                      " mm)");
+  if (r.ringDeviationAngle > o.maxRingDeviationAngle)
+    reasons.push_back("ring " + fmt("%.4f", r.ringDeviationAngle) + " rad off the plan's ring path at sample " +
+                      std::to_string(r.ringDeviationAngleSample) + " (max " + fmt("%.4f", o.maxRingDeviationAngle) +
+                      " rad)");
+  for (int k = 0; k < m->nq; ++k)
+    if (!std::isfinite(d->qpos[k])) {
+      reasons.push_back("the simulation diverged (non-finite qpos)");
+      break;
+    }
+  return reasons;
+}
+
+}  // namespace tangle::exec

@@ -1,0 +1,74 @@
+#include "plan/report.hpp"
+
+#include "plan/json_io.hpp"
+#include "sim/error.hpp"
+
+namespace tangle::plan {
+
+using nlohmann::json;
+
+json reportToJson(const SolveReport& r) {
+  return {{"success", r.success},
+          {"failure", r.failure},
+          {"failed_phase", name(r.failedPhase)},
+          {"scenario", r.scenario},
+          {"problem", r.problem},
+          {"seed", r.seed},
+          {"strategy", name(r.strategy)},
+          {"time",
+           {{"total", r.time.total},
+            {"ring_planning", r.time.ringPlanning},
+            {"grasp_search", r.time.graspSearch},
+            {"arm_planning", r.time.armPlanning},
+            {"simplification", r.time.simplification},
+            {"setup", r.time.setup}}},
+          {"arm_planning_calls", r.armPlanningCalls},
+          {"grasp_switches", r.graspSwitches},
+          {"grasps_evaluated", r.graspsEvaluated},
+          {"backtracks", r.backtracks},
+          {"samples", r.samples},
+          {"motion_seconds", r.motionSeconds}};
+}
+
+SolveReport parseReport(const json& j, const std::string& where) {
+  using namespace json_io;
+  if (!j.is_object()) throw InputError(where, "", std::string("expected a JSON object, got ") + j.type_name());
+  const auto field = [&](const json& obj, const std::string& key, const std::string& path) -> const json& {
+    return member(obj, key, where, path);
+  };
+  const auto count = [&](const std::string& key) {
+    const std::int64_t v = integer(field(j, key, key), where, key);
+    if (v < 0 || v > (std::int64_t{1} << 40)) throw InputError(where, key, "out of range");
+    return v;
+  };
+  SolveReport r;
+  r.success = boolean(field(j, "success", "success"), where, "success");
+  r.failure = string(field(j, "failure", "failure"), where, "failure");
+  r.failedPhase = parseName<FailedPhase>(string(field(j, "failed_phase", "failed_phase"), where, "failed_phase"),
+                                         where, "failed_phase");
+  if (r.success != (r.failedPhase == FailedPhase::None))
+    throw InputError(where, "failed_phase", r.success ? "set although the solve succeeded" : "missing for a failed solve");
+  r.scenario = string(field(j, "scenario", "scenario"), where, "scenario");
+  r.problem = string(field(j, "problem", "problem"), where, "problem");
+  const std::int64_t seed = integer(field(j, "seed", "seed"), where, "seed");
+  if (seed < 1) throw InputError(where, "seed", "must be a positive integer");
+  r.seed = static_cast<std::uint64_t>(seed);
+  r.strategy = parseName<Strategy>(string(field(j, "strategy", "strategy"), where, "strategy"), where, "strategy");
+  const json& t = field(j, "time", "time");
+  const auto seconds = [&](const std::string& key) { return number(field(t, key, "time." + key), where, "time." + key); };
+  r.time = {seconds("total"),        seconds("ring_planning"),  seconds("grasp_search"),
+            seconds("arm_planning"), seconds("simplification"), seconds("setup")};
+  r.armPlanningCalls = static_cast<int>(count("arm_planning_calls"));
+  r.graspSwitches = static_cast<int>(count("grasp_switches"));
+  r.graspsEvaluated = static_cast<int>(count("grasps_evaluated"));
+  r.backtracks = static_cast<int>(count("backtracks"));
+  r.samples = count("samples");
+  r.motionSeconds = number(field(j, "motion_seconds", "motion_seconds"), where, "motion_seconds");
+  return r;
+}
+
+SolveReport readReport(const std::string& path) { return parseReport(json_io::readFile(path, "the report"), path); }
+
+void writeReport(const std::string& path, const SolveReport& r) { json_io::writeFile(path, reportToJson(r)); }
+
+}  // namespace tangle::plan

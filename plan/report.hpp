@@ -1,0 +1,37 @@
+#pragma once
+// report.json (docs/plan-format.md): what a solve did and how long each part took. Written by
+// `tangle solve`, read by the benchmark; this is the only module that does either.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "plan/vocabulary.hpp"
+
+namespace tangle::plan {
+
+// Seconds of the solve's own clock; `setup` (loading models and roadmap) is part of `total`.
+struct SolveTimes {
+  double total = 0, ringPlanning = 0, graspSearch = 0, armPlanning = 0, simplification = 0, setup = 0;
+};
+
+struct SolveReport {
+  bool success = false;
+  std::string failure;                        // why not, when !success
+  FailedPhase failedPhase = FailedPhase::None;
+  std::string scenario, problem;              // the scenario file, the problem's name
+  std::uint64_t seed = 1;
+  Strategy strategy = Strategy::Lazy;
+  SolveTimes time;
+  int armPlanningCalls = 0, graspSwitches = 0, graspsEvaluated = 0, backtracks = 0;
+  long long samples = 0;
+  double motionSeconds = 0;                   // the plan's duration
+};
+
+nlohmann::json reportToJson(const SolveReport& r);
+// Every problem is InputError(where, field, reason).
+SolveReport parseReport(const nlohmann::json& j, const std::string& where);
+SolveReport readReport(const std::string& path);
+void writeReport(const std::string& path, const SolveReport& r);  // atomically
+
+}  // namespace tangle::plan

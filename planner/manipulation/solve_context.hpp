@@ -1,0 +1,47 @@
+#pragma once
+// What a solve builds before it searches, built once and shared with the replans of its plan:
+// the scenario's models (compiled once, planner/scene_models.hpp), the roadmap (read once), and
+// the level-1 and level-2 worlds for the card where it is (a replan's retries share them; a
+// moved card gets new worlds from copies of the compiled models, not new compiles).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "planner/manipulation/manip_world.hpp"
+#include "planner/object/ring_world.hpp"
+#include "planner/object/roadmap.hpp"
+#include "planner/scene_models.hpp"
+
+namespace tangle::planner {
+
+class SolveContext {
+ public:
+  explicit SolveContext(Scenario s) : models_(std::move(s)) {}
+
+  const Scenario& scenario() const { return models_.scenario(); }
+  const SceneModels& models() const { return models_; }
+
+  // Level 1's world with the card at `card` (world; null: where the scenario puts it).
+  std::shared_ptr<const RingWorld> ringWorld(const sim::Pose* card);
+  // The scenario's roadmap. Queries only read it, so a solve and its replans share one.
+  std::shared_ptr<Roadmap> roadmap();
+  // Level 2's world likewise. `savedXml`: write the compiled model there (the first solve's
+  // DIR/scene.xml; it must be made before anything else is compiled, so only on first use).
+  std::shared_ptr<const ManipWorld> manipWorld(const sim::Pose* card, const std::string& savedXml = "");
+
+ private:
+  // A world for one card placement (nullopt: the scenario's own), rebuilt when it moves.
+  template <class W>
+  struct ForCard {
+    std::optional<sim::Pose> card;
+    std::shared_ptr<const W> world;
+    bool fits(const sim::Pose* c) const;
+  };
+
+  SceneModels models_;
+  std::shared_ptr<Roadmap> roadmap_;
+  ForCard<RingWorld> ring_;
+  ForCard<ManipWorld> manip_;
+};
+
+}  // namespace tangle::planner
