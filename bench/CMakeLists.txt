@@ -6,13 +6,26 @@ add_executable(bench_ring bench_ring.cpp)
 tangle_target_defaults(bench_ring)
 target_link_libraries(bench_ring PRIVATE tangle_planner CLI11::CLI11)
 
+# tangle-bench's parts: the run list's child processes (runner), statistics, and the writers of
+# its outputs, which work the same on results read back from results.json.
+add_library(tangle_bench_lib
+  text.cpp
+  results.cpp
+  machine.cpp
+  runner.cpp
+  stats.cpp
+  writers.cpp)
+tangle_target_defaults(tangle_bench_lib)
+target_include_directories(tangle_bench_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(tangle_bench_lib PUBLIC tangle_plan tangle_sim nlohmann_json::nlohmann_json)
+
 # tangle-bench: Table I, one `tangle solve` child process per run (needs tangle and bench_ring
 # next to it in build/bin; bench/plot_times.py draws the box plots).
 add_executable(tangle_bench tangle_bench.cpp)
 set_target_properties(tangle_bench PROPERTIES OUTPUT_NAME tangle-bench)
 tangle_target_defaults(tangle_bench)
 target_include_directories(tangle_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(tangle_bench PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(tangle_bench PRIVATE tangle_bench_lib tangle_planner CLI11::CLI11)
 add_dependencies(tangle_bench tangle bench_ring)
 
 # bench_replan: replanning after seeded slips and card pushes, in physics (docs/robustness.md).

@@ -11,7 +11,7 @@ foreach(src ${TANGLE_TEST_SOURCES})
     TANGLE_BINARY="$<TARGET_FILE:tangle>" TANGLE_BUILD_DIR="${CMAKE_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE tangle_sim tangle_plan tangle_exec tangle_planner tangle_modelgen
-    tangle_render nlohmann_json::nlohmann_json GTest::gtest_main)
+    tangle_render tangle_bench_lib nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)
   # ctest -L regression: the CI-sized success-rate and physics gates; ctest -L bench: tangle-bench.
   set(label unit)

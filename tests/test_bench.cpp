@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "bench/results.hpp"
+#include "bench/writers.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -146,6 +148,15 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
     EXPECT_GE(boxes, 2u);
     EXPECT_NE(svg.find("id=\"box-takeout-lazy\""), std::string::npos);
     EXPECT_NE(svg.find("<path"), std::string::npos);
+  }
+
+  // The writers give the same outputs from results.json read back (what merging shards needs).
+  {
+    const tangle::bench::BenchResults back = tangle::bench::readResults((a / "results.json").string());
+    EXPECT_EQ(tangle::bench::markdownTable(back), slurp(a / "table.md"));
+    EXPECT_EQ(tangle::bench::csv(back), slurp(a / "results.csv"));
+    EXPECT_EQ(tangle::bench::omplLog(back, "takeout"), slurp(a / "takeout.log"));
+    EXPECT_EQ(tangle::bench::resultsJson(back).dump(1) + "\n", slurp(a / "results.json"));
   }
 
   // --jobs changes nothing but the timing: every plan.json byte-identical.

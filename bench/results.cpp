@@ -1,0 +1,178 @@
+#include "bench/results.hpp"
+
+#include <filesystem>
+
+#include "plan/json_io.hpp"
+#include "sim/error.hpp"
+
+namespace tangle::bench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace jio = plan::json_io;
+
+std::vector<std::string> strategiesOf(const Options& o) {
+  if (o.strategy == "both") return {"lazy", "eager"};
+  return {o.strategy};
+}
+
+json Machine::toJson() const {
+  return {{"cpu", cpu},       {"cores", cores},   {"hostname", hostname}, {"mujoco", mujoco},
+          {"ompl", ompl},     {"git_commit", commit}, {"git_dirty", dirty}, {"date", date},
+          {"loadavg_start", loadStart}, {"loadavg_end", loadEnd}};
+}
+
+Machine Machine::fromJson(const json& j) {
+  Machine m;
+  m.cpu = j.value("cpu", m.cpu);
+  m.cores = j.value("cores", 0u);
+  m.hostname = j.value("hostname", m.hostname);
+  m.mujoco = j.value("mujoco", std::string());
+  m.ompl = j.value("ompl", std::string());
+  m.commit = j.value("git_commit", m.commit);
+  m.dirty = j.value("git_dirty", false);
+  m.date = j.value("date", std::string());
+  m.loadStart = j.value("loadavg_start", std::string());
+  m.loadEnd = j.value("loadavg_end", std::string());
+  return m;
+}
+
+std::string Machine::line() const {
+  return "Machine: " + cpu + " (" + std::to_string(cores) + " logical cores), host " + hostname + "; MuJoCo " + mujoco +
+         ", OMPL " + ompl + "; tangle " + commit + (dirty ? " (uncommitted changes)" : "") + "; " + date +
+         "; load average (1/5/15 min) " + loadStart + " at the start, " + loadEnd + " at the end";
+}
+
+json runToJson(const RunResult& r, const std::string& outDir) {
+  const plan::SolveReport& s = r.solve;
+  json j = {{"problem", r.problem},
+            {"problem_name", r.problemName},
+            {"strategy", r.strategy},
+            {"seed", r.seed},
+            {"scenario", r.scenario},
+            {"scenario_time_limit", r.scenarioTimeLimit},
+            {"run_dir", fs::relative(r.dir, outDir).string()},
+            {"success", r.success},
+            {"failure", r.failure},
+            {"failed_phase", r.failedPhase},
+            {"report_found", r.report},
+            {"exit_code", r.exitCode},
+            {"time",
+             {{"total", s.time.total},
+              {"ring_planning", s.time.ringPlanning},
+              {"grasp_search", s.time.graspSearch},
+              {"arm_planning", s.time.armPlanning},
+              {"simplification", s.time.simplification},
+              {"setup", s.time.setup}}},
+            {"wall_time", r.wall},
+            {"cpu_time", r.cpu},
+            {"grasp_switches", s.graspSwitches},
+            {"arm_planning_calls", s.armPlanningCalls},
+            {"grasps_evaluated", s.graspsEvaluated},
+            {"backtracks", s.backtracks},
+            {"samples", s.samples},
+            {"motion_seconds", s.motionSeconds},
+            {"physics", nullptr}};
+  if (r.signal) j["signal"] = r.signal;
+  if (r.executed)
+    j["physics"] = {{"passed", r.physicsPassed}, {"exit_code", r.execExitCode}, {"wall_time", r.execWall},
+                    {"reasons", r.physicsReasons}};
+  return j;
+}
+
+RunResult runFromJson(const json& j, const std::string& outDir, const std::string& where, const std::string& at) {
+  if (!j.is_object()) throw InputError(where, at, "expected an object");
+  const auto get = [&](const json& obj, const std::string& key, const std::string& path) -> const json& {
+    return jio::member(obj, key, where, path);
+  };
+  const auto str = [&](const std::string& key) { return jio::string(get(j, key, at + "." + key), where, at + "." + key); };
+  const auto num = [&](const std::string& key) { return jio::number(get(j, key, at + "." + key), where, at + "." + key); };
+  const auto count = [&](const std::string& key) {
+    return static_cast<int>(jio::integer(get(j, key, at + "." + key), where, at + "." + key));
+  };
+  const auto flag = [&](const std::string& key) { return jio::boolean(get(j, key, at + "." + key), where, at + "." + key); };
+  RunResult r;
+  r.problem = str("problem");
+  r.problemName = str("problem_name");
+  r.strategy = str("strategy");
+  r.seed = static_cast<std::uint64_t>(jio::integer(get(j, "seed", at + ".seed"), where, at + ".seed"));
+  r.scenario = str("scenario");
+  r.scenarioTimeLimit = num("scenario_time_limit");
+  r.dir = (fs::path(outDir) / str("run_dir")).string();
+  r.name = fs::path(r.dir).filename().string();
+  r.success = flag("success");
+  r.failure = str("failure");
+  r.failedPhase = str("failed_phase");
+  r.report = flag("report_found");
+  r.exitCode = count("exit_code");
+  r.signal = j.contains("signal") ? count("signal") : 0;
+  const json& t = get(j, "time", at + ".time");
+  const auto secs = [&](const std::string& key) {
+    return jio::number(get(t, key, at + ".time." + key), where, at + ".time." + key);
+  };
+  r.solve.time = {secs("total"),        secs("ring_planning"),  secs("grasp_search"),
+                  secs("arm_planning"), secs("simplification"), secs("setup")};
+  r.wall = num("wall_time");
+  r.cpu = num("cpu_time");
+  r.solve.graspSwitches = count("grasp_switches");
+  r.solve.armPlanningCalls = count("arm_planning_calls");
+  r.solve.graspsEvaluated = count("grasps_evaluated");
+  r.solve.backtracks = count("backtracks");
+  r.solve.samples = jio::integer(get(j, "samples", at + ".samples"), where, at + ".samples");
+  r.solve.motionSeconds = num("motion_seconds");
+  const json& ph = get(j, "physics", at + ".physics");
+  if (!ph.is_null()) {
+    const std::string p = at + ".physics";
+    r.executed = true;
+    r.physicsPassed = jio::boolean(get(ph, "passed", p + ".passed"), where, p + ".passed");
+    r.execExitCode = static_cast<int>(jio::integer(get(ph, "exit_code", p + ".exit_code"), where, p + ".exit_code"));
+    r.execWall = jio::number(get(ph, "wall_time", p + ".wall_time"), where, p + ".wall_time");
+    const json& reasons = get(ph, "reasons", p + ".reasons");
+    if (!reasons.is_array()) throw InputError(where, p + ".reasons", "expected an array");
+    for (size_t i = 0; i < reasons.size(); ++i)
+      r.physicsReasons.push_back(jio::string(reasons[i], where, jio::indexed(p + ".reasons", i)));
+  }
+  return r;
+}
+
+BenchResults readResults(const std::string& path) {
+  const json j = jio::readFile(path, "the benchmark results");
+  if (!j.is_object() || j.value("format", std::string()) != "tangle-bench")
+    throw InputError(path, "format", "not a tangle-bench results.json");
+  BenchResults b;
+  b.outDir = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+  const auto get = [&](const json& obj, const std::string& key, const std::string& at) -> const json& {
+    return jio::member(obj, key, path, at);
+  };
+  const auto strings = [&](const json& a, const std::string& at) {
+    if (!a.is_array()) throw InputError(path, at, "expected an array of strings");
+    std::vector<std::string> out;
+    for (size_t i = 0; i < a.size(); ++i) out.push_back(jio::string(a[i], path, jio::indexed(at, i)));
+    return out;
+  };
+  b.command = strings(get(j, "command", "command"), "command");
+  b.commandLine = jio::string(get(j, "command_line", "command_line"), path, "command_line");
+  b.machine = Machine::fromJson(get(j, "machine", "machine"));
+  const json& o = get(j, "options", "options");
+  b.options.problems = strings(get(o, "problems", "options.problems"), "options.problems");
+  b.options.runs = static_cast<int>(jio::integer(get(o, "runs", "options.runs"), path, "options.runs"));
+  b.options.seed = static_cast<std::uint64_t>(jio::integer(get(o, "seed", "options.seed"), path, "options.seed"));
+  b.options.strategy = jio::string(get(o, "strategy", "options.strategy"), path, "options.strategy");
+  const json& limit = get(o, "time_limit", "options.time_limit");
+  b.options.timeLimit = limit.is_null() ? -1 : jio::number(limit, path, "options.time_limit");
+  b.options.jobs = static_cast<int>(jio::integer(get(o, "jobs", "options.jobs"), path, "options.jobs"));
+  b.options.execute = jio::boolean(get(o, "execute", "options.execute"), path, "options.execute");
+  b.options.baselines = jio::boolean(get(o, "baselines", "options.baselines"), path, "options.baselines");
+  b.options.out = b.outDir;
+  b.executeAvailable = jio::boolean(get(o, "execute_available", "options.execute_available"), path,
+                                    "options.execute_available");
+  b.benchSeconds = jio::number(get(j, "bench_seconds", "bench_seconds"), path, "bench_seconds");
+  const json& runs = get(j, "runs", "runs");
+  if (!runs.is_array()) throw InputError(path, "runs", "expected an array");
+  for (size_t i = 0; i < runs.size(); ++i) b.runs.push_back(runFromJson(runs[i], b.outDir, path, jio::indexed("runs", i)));
+  b.baselines = j.value("baselines", json());
+  if (b.baselines.is_object()) b.baselineTable = b.baselines.value("table", std::string());
+  return b;
+}
+
+}  // namespace tangle::bench

@@ -1,0 +1,82 @@
+#pragma once
+// tangle-bench's data: what was asked (Options), on what machine, the run list (RunSpec) and what
+// each run gave (RunResult). results.json holds all of it, so the writers (bench/writers.hpp)
+// work the same on results just measured and on results read back from disk.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plan/report.hpp"
+
+namespace tangle::bench {
+
+struct Options {
+  std::vector<std::string> problems{"all"};
+  int runs = 5;
+  std::uint64_t seed = 1;
+  std::string strategy = "lazy";  // lazy, eager or both
+  double timeLimit = -1;          // <= 0: each scenario's
+  int jobs = 1;
+  bool execute = false, baselines = false;
+  std::string out;
+};
+std::vector<std::string> strategiesOf(const Options& o);  // "both": lazy, eager
+
+struct Machine {
+  std::string cpu = "unknown", hostname = "unknown", mujoco, ompl, commit = "unknown", date;
+  std::string loadStart, loadEnd;  // /proc/loadavg: other work on the machine skews every time
+  unsigned cores = 0;
+  bool dirty = false;
+
+  nlohmann::json toJson() const;
+  static Machine fromJson(const nlohmann::json& j);
+  std::string line() const;  // "Machine: ..." under the table
+};
+
+// One `tangle solve` (and `tangle execute`) child.
+struct RunSpec {
+  std::string problem, problemName, strategy, scenario, dir, name;
+  std::uint64_t seed = 1;
+  double scenarioTimeLimit = 30;
+};
+
+struct RunResult : RunSpec {
+  // tangle solve: its report.json (report: whether there was one), exit and times. `success`
+  // also needs exit 0 and a plan.json; failedPhase adds "crashed" (no report, or no reason given).
+  bool report = false, success = false;
+  std::string failure, failedPhase;
+  int exitCode = -1, signal = 0;
+  double wall = 0, cpu = 0;
+  plan::SolveReport solve;
+  // tangle execute
+  bool executed = false, physicsPassed = false;
+  int execExitCode = -1;
+  double execWall = 0;
+  std::vector<std::string> physicsReasons;
+};
+
+struct BenchResults {
+  std::vector<std::string> command;
+  std::string commandLine, outDir;  // outDir: absolute; run folders are below it
+  Machine machine;
+  Options options;
+  bool executeAvailable = false;
+  double benchSeconds = 0;
+  std::vector<RunResult> runs;
+  nlohmann::json baselines;  // bench_ring's command, exit, time and table; null without --baselines
+  std::string baselineTable;
+
+  bool executed() const { return options.execute && executeAvailable; }
+};
+
+// One run in results.json (its folder relative to outDir), and back.
+nlohmann::json runToJson(const RunResult& r, const std::string& outDir);
+RunResult runFromJson(const nlohmann::json& j, const std::string& outDir, const std::string& where,
+                      const std::string& field);
+// results.json (bench/writers.hpp writes it) read back; its folder becomes outDir. Throws
+// InputError naming the file and the field.
+BenchResults readResults(const std::string& path);
+
+}  // namespace tangle::bench
