@@ -57,13 +57,7 @@ json runToJson(const RunResult& r, const std::string& outDir) {
             {"failed_phase", r.failedPhase},
             {"report_found", r.report},
             {"exit_code", r.exitCode},
-            {"time",
-             {{"total", s.time.total},
-              {"ring_planning", s.time.ringPlanning},
-              {"grasp_search", s.time.graspSearch},
-              {"arm_planning", s.time.armPlanning},
-              {"simplification", s.time.simplification},
-              {"setup", s.time.setup}}},
+            {"time", plan::timesToJson(s.time)},
             {"wall_time", r.wall},
             {"cpu_time", r.cpu},
             {"grasp_switches", s.graspSwitches},
@@ -106,12 +100,7 @@ RunResult runFromJson(const json& j, const std::string& outDir, const std::strin
   r.report = flag("report_found");
   r.exitCode = count("exit_code");
   r.signal = j.contains("signal") ? count("signal") : 0;
-  const json& t = get(j, "time", at + ".time");
-  const auto secs = [&](const std::string& key) {
-    return jio::number(get(t, key, at + ".time." + key), where, at + ".time." + key);
-  };
-  r.solve.time = {secs("total"),        secs("ring_planning"),  secs("grasp_search"),
-                  secs("arm_planning"), secs("simplification"), secs("setup")};
+  r.solve.time = plan::parseTimes(get(j, "time", at + ".time"), where, at + ".time");
   r.wall = num("wall_time");
   r.cpu = num("cpu_time");
   r.solve.graspSwitches = count("grasp_switches");

@@ -7,6 +7,24 @@ namespace tangle::plan {
 
 using nlohmann::json;
 
+json timesToJson(const SolveTimes& t) {
+  return {{"total", t.total},
+          {"ring_planning", t.ringPlanning},
+          {"grasp_search", t.graspSearch},
+          {"arm_planning", t.armPlanning},
+          {"simplification", t.simplification},
+          {"setup", t.setup}};
+}
+
+SolveTimes parseTimes(const json& t, const std::string& where, const std::string& field) {
+  const auto seconds = [&](const std::string& key) {
+    const std::string at = field + "." + key;
+    return json_io::number(json_io::member(t, key, where, at), where, at);
+  };
+  return {seconds("total"),        seconds("ring_planning"),  seconds("grasp_search"),
+          seconds("arm_planning"), seconds("simplification"), seconds("setup")};
+}
+
 json reportToJson(const SolveReport& r) {
   return {{"success", r.success},
           {"failure", r.failure},
@@ -15,13 +33,7 @@ json reportToJson(const SolveReport& r) {
           {"problem", r.problem},
           {"seed", r.seed},
           {"strategy", name(r.strategy)},
-          {"time",
-           {{"total", r.time.total},
-            {"ring_planning", r.time.ringPlanning},
-            {"grasp_search", r.time.graspSearch},
-            {"arm_planning", r.time.armPlanning},
-            {"simplification", r.time.simplification},
-            {"setup", r.time.setup}}},
+          {"time", timesToJson(r.time)},
           {"arm_planning_calls", r.armPlanningCalls},
           {"grasp_switches", r.graspSwitches},
           {"grasps_evaluated", r.graspsEvaluated},
@@ -54,10 +66,7 @@ SolveReport parseReport(const json& j, const std::string& where) {
   if (seed < 1) throw InputError(where, "seed", "must be a positive integer");
   r.seed = static_cast<std::uint64_t>(seed);
   r.strategy = parseName<Strategy>(string(field(j, "strategy", "strategy"), where, "strategy"), where, "strategy");
-  const json& t = field(j, "time", "time");
-  const auto seconds = [&](const std::string& key) { return number(field(t, key, "time." + key), where, "time." + key); };
-  r.time = {seconds("total"),        seconds("ring_planning"),  seconds("grasp_search"),
-            seconds("arm_planning"), seconds("simplification"), seconds("setup")};
+  r.time = parseTimes(field(j, "time", "time"), where, "time");
   r.armPlanningCalls = static_cast<int>(count("arm_planning_calls"));
   r.graspSwitches = static_cast<int>(count("grasp_switches"));
   r.graspsEvaluated = static_cast<int>(count("grasps_evaluated"));

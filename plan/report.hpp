@@ -28,6 +28,10 @@ struct SolveReport {
   double motionSeconds = 0;                   // the plan's duration
 };
 
+// report.json's "time" object (also a benchmark run's in results.json), and back.
+nlohmann::json timesToJson(const SolveTimes& t);
+SolveTimes parseTimes(const nlohmann::json& j, const std::string& where, const std::string& field);
+
 nlohmann::json reportToJson(const SolveReport& r);
 // Every problem is InputError(where, field, reason).
 SolveReport parseReport(const nlohmann::json& j, const std::string& where);
