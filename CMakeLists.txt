@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.24)  # $<LINK_LIBRARY:WHOLE_ARCHIVE> (Debian 12: 3.25)
 project(tangle VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -80,6 +80,19 @@ add_subdirectory(planner)
 add_subdirectory(render)
 add_subdirectory(apps)
 add_subdirectory(bench)
+
+# Layers the build enforces (docs/architecture.md): every library is linked whole (each of its
+# objects, used or not) into an empty program with nothing but its declared dependencies, so a
+# call into a library it does not depend on (a back-edge) is an undefined reference here.
+set(TANGLE_LIBRARIES tangle_sim tangle_plan tangle_exec tangle_modelgen tangle_scenario tangle_object
+  tangle_robot tangle_grasp tangle_world tangle_motion tangle_manipulation tangle_render tangle_bench_lib)
+file(WRITE ${CMAKE_BINARY_DIR}/layer_check.cpp "int main() { return 0; }\n")
+foreach(lib ${TANGLE_LIBRARIES})
+  add_executable(layer_check_${lib} ${CMAKE_BINARY_DIR}/layer_check.cpp)
+  tangle_target_defaults(layer_check_${lib})
+  target_link_libraries(layer_check_${lib} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
+  set_target_properties(layer_check_${lib} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/layer_check)
+endforeach()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -9,4 +9,5 @@ add_executable(tangle
   cmd_solve.cpp)
 tangle_target_defaults(tangle)
 target_include_directories(tangle SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(tangle PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(tangle PRIVATE tangle_manipulation tangle_object tangle_exec tangle_modelgen tangle_render CLI11::CLI11
+  nlohmann_json::nlohmann_json)

@@ -4,7 +4,7 @@ target_link_libraries(bench_collision PRIVATE tangle_sim benchmark::benchmark)
 
 add_executable(bench_ring bench_ring.cpp)
 tangle_target_defaults(bench_ring)
-target_link_libraries(bench_ring PRIVATE tangle_planner CLI11::CLI11)
+target_link_libraries(bench_ring PRIVATE tangle_object CLI11::CLI11)
 
 # tangle-bench's parts: the run list's child processes (runner), statistics, and the writers of
 # its outputs, which work the same on results read back from results.json.
@@ -25,11 +25,11 @@ add_executable(tangle_bench tangle_bench.cpp)
 set_target_properties(tangle_bench PROPERTIES OUTPUT_NAME tangle-bench)
 tangle_target_defaults(tangle_bench)
 target_include_directories(tangle_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(tangle_bench PRIVATE tangle_bench_lib tangle_planner CLI11::CLI11)
+target_link_libraries(tangle_bench PRIVATE tangle_bench_lib tangle_scenario CLI11::CLI11)
 add_dependencies(tangle_bench tangle bench_ring)
 
 # bench_replan: replanning after seeded slips and card pushes, in physics (docs/robustness.md).
 add_executable(bench_replan bench_replan.cpp)
 tangle_target_defaults(bench_replan)
 target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(bench_replan PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_replan PRIVATE tangle_manipulation tangle_exec CLI11::CLI11 nlohmann_json::nlohmann_json)

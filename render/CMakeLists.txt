@@ -5,4 +5,4 @@ add_library(tangle_render
   png_writer.cpp
   video.cpp)
 tangle_target_defaults(tangle_render)
-target_link_libraries(tangle_render PUBLIC tangle_sim PRIVATE PkgConfig::OSMESA PNG::PNG)
+target_link_libraries(tangle_render PUBLIC tangle_exec tangle_sim PRIVATE PkgConfig::OSMESA PNG::PNG)

@@ -22,3 +22,10 @@ foreach(src ${TANGLE_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endforeach()
+
+# The include graph against the CMake target graph (scripts/layers.py configures a scratch tree);
+# the link side is the layer_check_* programs of the top-level CMakeLists.txt.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layers.IncludesFollowTheTargetGraph
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/layers.py check --cmake ${CMAKE_COMMAND})
+set_tests_properties(Layers.IncludesFollowTheTargetGraph PROPERTIES LABELS unit TIMEOUT 300)

@@ -6,7 +6,7 @@
 
 #include <memory>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "sim/world.hpp"
 
 namespace testutil {

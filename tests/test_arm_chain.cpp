@@ -1,4 +1,4 @@
-// The IK's arm chain (planner/arm/arm_chain) must give MuJoCo's own tool-site poses and
+// The IK's arm chain (planner/robot/arm_chain) must give MuJoCo's own tool-site poses and
 // Jacobians in the full scene, for random arm, torso and finger values.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "planner/arm/robot.hpp"
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/robot.hpp"
+#include "planner/robot/ik.hpp"
 #include "tests/scene_robot_fixture.hpp"
 #include "sim/world.hpp"
 

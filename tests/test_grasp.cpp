@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "planner/grasp/grasp_set.hpp"
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/ik.hpp"
 #include "sim/puzzle.hpp"
 #include "sim/world.hpp"
 #include "tests/scene_robot_fixture.hpp"

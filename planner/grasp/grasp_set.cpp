@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 
 namespace tangle::planner {
 

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "plan/report.hpp"
-#include "planner/arm/arm_planner.hpp"
-#include "planner/grasp/follower.hpp"
-#include "planner/manipulation/manip_world.hpp"
+#include "planner/motion/arm_planner.hpp"
+#include "planner/motion/follower.hpp"
+#include "planner/world/manip_world.hpp"
 #include "planner/manipulation/track.hpp"
 #include "planner/manipulation/two_level.hpp"
 

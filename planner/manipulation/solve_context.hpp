@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "planner/manipulation/manip_world.hpp"
+#include "planner/world/manip_world.hpp"
 #include "planner/object/ring_world.hpp"
 #include "planner/object/roadmap.hpp"
 #include "planner/scene_models.hpp"

@@ -10,8 +10,8 @@
 
 #include "plan/holding.hpp"
 #include "plan/plan.hpp"
-#include "planner/arm/arm_planner.hpp"
-#include "planner/manipulation/manip_world.hpp"
+#include "planner/motion/arm_planner.hpp"
+#include "planner/world/manip_world.hpp"
 
 namespace tangle::planner {
 

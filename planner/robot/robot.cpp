@@ -1,4 +1,4 @@
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "planner/arm/arm_chain.hpp"
+#include "planner/robot/arm_chain.hpp"
 
 #include <algorithm>
 

@@ -2,7 +2,7 @@
 // Damped-least-squares inverse kinematics for one 7-dof arm, on its chain from the compiled model.
 #include <mujoco/mujoco.h>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "sim/pose.hpp"
 
 namespace tangle::planner {

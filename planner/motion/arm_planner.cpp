@@ -1,4 +1,4 @@
-#include "planner/arm/arm_planner.hpp"
+#include "planner/motion/arm_planner.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -12,6 +12,8 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+
+#include "planner/robot/ik.hpp"
 
 namespace tangle::planner {
 
@@ -152,12 +154,12 @@ ob::SpaceInformationPtr armSpace(const ManipWorld& w, Arm side, const std::vecto
 }
 
 // Waypoints -> the densified path (consecutive configurations within kTransitSweepStep of sweep
-// and kMaxFollowJointStep per joint).
+// and plan::kMaxJointStep per joint).
 std::vector<ArmQ> densify(const std::vector<ArmQ>& way) {
   std::vector<ArmQ> out{way.front()};
   for (size_t i = 0; i + 1 < way.size(); ++i) {
     const int n = std::max(motionSteps(way[i], way[i + 1], kTransitSweepStep),
-                           static_cast<int>(std::ceil(maxStep(way[i], way[i + 1]) / kMaxFollowJointStep)));
+                           static_cast<int>(std::ceil(maxStep(way[i], way[i + 1]) / plan::kMaxJointStep)));
     for (int k = 1; k <= n; ++k) out.push_back(lerp(way[i], way[i + 1], static_cast<double>(k) / n));
   }
   return out;
@@ -255,7 +257,7 @@ std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Arm side, std::vector
     if (!solveIk(d, arm, target, o).converged) return {};
     ArmQ q{};
     for (int k = 0; k < 7; ++k) q[k] = d->qpos[arm.qposAdr[k]];
-    if (maxStep(q, out.back()) > kMaxFollowJointStep) return {};
+    if (maxStep(q, out.back()) > plan::kMaxJointStep) return {};
     // Joint-space substeps when the arm sweeps more than the fine step for this tool step.
     const ArmQ prev = out.back();
     const int n = motionSteps(prev, q, kFineSweepStep);

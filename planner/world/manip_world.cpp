@@ -1,4 +1,4 @@
-#include "planner/manipulation/manip_world.hpp"
+#include "planner/world/manip_world.hpp"
 
 #include <algorithm>
 

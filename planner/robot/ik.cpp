@@ -1,4 +1,4 @@
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/ik.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

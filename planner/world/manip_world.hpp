@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "planner/grasp/grasp_set.hpp"
 #include "planner/scenario.hpp"
 #include "sim/collision.hpp"

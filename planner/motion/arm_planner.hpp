@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "planner/grasp/follower.hpp"
+#include "plan/plan.hpp"
+#include "planner/robot/robot.hpp"
+#include "planner/world/manip_world.hpp"
 
 namespace tangle::planner {
 

@@ -1,4 +1,4 @@
-#include "planner/grasp/follower.hpp"
+#include "planner/motion/follower.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,12 +6,10 @@
 #include <vector>
 
 #include "plan/plan.hpp"
-#include "planner/grasp/ik.hpp"
-#include "planner/manipulation/manip_world.hpp"
+#include "planner/robot/ik.hpp"
+#include "planner/world/manip_world.hpp"
 
 namespace tangle::planner {
-
-using ArmQ = std::array<double, 7>;
 
 // A per-step joint change above this is a "jump": the plan's own bound between samples.
 inline constexpr double kMaxFollowJointStep = plan::kMaxJointStep;

@@ -8,13 +8,15 @@
 #include <vector>
 
 #include "plan/holding.hpp"
-#include "planner/arm/arm_chain.hpp"
+#include "planner/robot/arm_chain.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::planner {
 
 // The plan's arm (plan/vocabulary.hpp); plan::index, plan::other and plan::name go with it.
 using plan::Arm;
+// One arm's 7 joint values, shoulder_pan ... wrist_roll.
+using ArmQ = std::array<double, 7>;
 
 struct ArmInfo {
   Arm side;
@@ -41,12 +43,12 @@ class Robot {
   // not wide open: fully open fingers sweep into the card when a grasp is near it.
   static constexpr double kFingerOpen = 0.3;
 
-  std::array<double, 7> getArm(const std::vector<double>& qpos, Arm s) const;
-  void setArm(std::vector<double>& qpos, Arm s, const std::array<double, 7>& q) const;
+  ArmQ getArm(const std::vector<double>& qpos, Arm s) const;
+  void setArm(std::vector<double>& qpos, Arm s, const ArmQ& q) const;
   void setFingers(std::vector<double>& qpos, Arm s, double angle) const;
   double fingers(const std::vector<double>& qpos, Arm s) const;
   // Arm joints of a named keyframe ("side", "tucked", "home").
-  std::array<double, 7> keyArm(const std::string& key, Arm s) const;
+  ArmQ keyArm(const std::string& key, Arm s) const;
   // Names of the joints in plan.json's q: 14 arm joints (right, left) then 8 finger joints.
   std::vector<std::string> planJointNames() const;
   std::vector<int> planQposAdr() const;
