@@ -157,6 +157,14 @@ def reduced(graph):
     return out
 
 
+def split_runs(graph, kinds):
+    """Edges to a program are not links (a program cannot be linked): add_dependencies of a
+    program that runs it (tangle-bench runs tangle and bench_ring)."""
+    links = {t: {d for d in deps if kinds[d] != "egg"} for t, deps in graph.items()}
+    runs = {t: {d for d in deps if kinds[d] == "egg"} for t, deps in graph.items()}
+    return links, runs
+
+
 def draw(graph, kinds, sources, out):
     import matplotlib
     matplotlib.use("Agg")
@@ -175,15 +183,25 @@ def draw(graph, kinds, sources, out):
         rows[level[t]].append(t)
     width = max(len(r) for r in rows.values())
     fig, ax = plt.subplots(figsize=(2.6 * width + 1, 1.5 * len(rows) + 1))
+    # Bottom-up, each floor ordered by where what it links sits (fewer crossing arrows).
     pos = {}
-    for y, row in rows.items():
+    for y in sorted(rows):
+        row = rows[y]
+        if y > 0:
+            def centre(t):
+                xs = [pos[d][0] for d in graph[t] if d in pos]
+                return sum(xs) / len(xs) if xs else 0.0
+            row.sort(key=lambda t: (centre(t), t))
         for i, t in enumerate(row):
             pos[t] = ((i + 0.5) * width / len(row) * 2.6, y * 1.5)
-    for t, deps in reduced(graph).items():
-        for d in deps:
-            (x0, y0), (x1, y1) = pos[t], pos[d]
-            ax.annotate("", xy=(x1, y1 + 0.32), xytext=(x0, y0 - 0.32),
-                        arrowprops=dict(arrowstyle="->", color="#555555", lw=0.9, shrinkA=0, shrinkB=0))
+    links, runs = split_runs(graph, kinds)
+    for style, edges in (("-", reduced(links)), ("--", runs)):
+        for t, deps in edges.items():
+            for d in deps:
+                (x0, y0), (x1, y1) = pos[t], pos[d]
+                ax.annotate("", xy=(x1, y1 + 0.32), xytext=(x0, y0 - 0.32),
+                            arrowprops=dict(arrowstyle="->", color="#555555", lw=0.9, ls=style, shrinkA=0,
+                                            shrinkB=0))
     for t, (x, y) in pos.items():
         exe = kinds[t] == "egg"
         ax.add_patch(FancyBboxPatch((x - 1.15, y - 0.32), 2.3, 0.64, boxstyle="round,pad=0.02",
@@ -195,7 +213,8 @@ def draw(graph, kinds, sources, out):
     ax.set_xlim(-0.2, width * 2.6 + 0.2)
     ax.set_ylim(-0.7, 1.5 * (len(rows) - 1) + 0.7)
     ax.axis("off")
-    ax.set_title("tangle's CMake targets by floor (arrows: links; blue libraries, orange programs)", fontsize=10)
+    ax.set_title("tangle's CMake targets by floor, from `cmake --graphviz` (scripts/layers.py graph)\n"
+                 "blue: libraries, orange: programs; an arrow: links (what the target below it links is implied), dashed: runs", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(f"layers: {len(graph)} targets on {len(rows)} floors -> {out}")
