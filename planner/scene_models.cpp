@@ -1,6 +1,7 @@
 #include "planner/scene_models.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "sim/error.hpp"
 #include "sim/puzzle.hpp"
@@ -17,8 +18,6 @@ const sim::Pose& SceneModels::obstacleCard() {
   if (!obstacleCard_) {
     if (s_.hasCardPose) {
       obstacleCard_ = s_.cardPose;
-    } else if (object_) {
-      obstacleCard_ = sim::Puzzle::find(object_.get(), s_.objectModel).cardPose(object_.get());
     } else {  // read from the object model as it places the card (without obstacles: they need it)
       ++compiles_;
       const sim::ModelPtr plain = sim::loadModel(s_.objectModel);
@@ -28,13 +27,15 @@ const sim::Pose& SceneModels::obstacleCard() {
   return *obstacleCard_;
 }
 
-const mjModel& SceneModels::object() {
-  if (!object_) object_ = compile(s_.objectModel);
-  return *object_;
+sim::ModelPtr SceneModels::takeObject() {
+  if (objectTaken_) throw std::logic_error("SceneModels: the object model is handed over once");
+  objectTaken_ = true;
+  return compile(s_.objectModel);
 }
 
-const mjModel& SceneModels::scene() {
-  if (scene_) return *scene_;
+sim::ModelPtr SceneModels::takeScene() {
+  if (sceneTaken_) throw std::logic_error("SceneModels: the scene is handed over once");
+  sceneTaken_ = true;
   sim::ModelPtr m = compile(s_.sceneModel);
   if (!s_.obstacles.empty() && !s_.hasCardPose) {
     const sim::Pose own = sim::Puzzle::find(m.get(), s_.sceneModel).cardPose(m.get());
@@ -48,8 +49,7 @@ const mjModel& SceneModels::scene() {
                            " away from where the object model does; with obstacles give card_pose");
     }
   }
-  scene_ = std::move(m);
-  return *scene_;
+  return m;
 }
 
 }  // namespace tangle::planner

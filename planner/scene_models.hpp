@@ -1,8 +1,9 @@
 #pragma once
 // A scenario's two MuJoCo models, each compiled at most once per solve: the object-only world
 // (level 1) and the robot scene (level 2), both with the scenario's obstacles placed for ONE
-// card pose, resolved once. Whoever moves the card (the scenario's card_pose, a replan after a
-// push) does it in a copy: mj_copyModel takes a fraction of a compile.
+// card pose, resolved once. Each is handed over once, to the first world made on it; worlds for
+// another card pose (a replan after a push) copy that world's model (mj_copyModel: the scene's
+// 5.6 MB in ~50 ms, against ~330 ms to compile it) and move the card in the copy.
 #include <mujoco/mujoco.h>
 
 #include <optional>
@@ -18,13 +19,14 @@ class SceneModels {
   explicit SceneModels(Scenario s) : s_(std::move(s)) {}
 
   const Scenario& scenario() const { return s_; }
-  // Compiled on first use, then the same model. Errors are InputError naming the model file.
-  const mjModel& object();
+  // The compiled model, once (a second call is a logic_error). Errors are InputError naming the
+  // model file.
+  sim::ModelPtr takeObject();
   // The scene: the last model MuJoCo parses until another compile (so mj_saveLastXML right
   // after this call saves it). With obstacles and no card_pose, the scene must place the card
   // where the object model does, or the two levels would see the obstacles in different places:
   // InputError(scenario, "card_pose", ...) otherwise.
-  const mjModel& scene();
+  sim::ModelPtr takeScene();
   // The card's world pose the obstacles were placed for: the scenario's card_pose, else the
   // object model's own placement.
   const sim::Pose& obstacleCard();
@@ -36,7 +38,7 @@ class SceneModels {
   sim::ModelPtr compile(const std::string& file);
 
   Scenario s_;
-  sim::ModelPtr object_, scene_;
+  bool objectTaken_ = false, sceneTaken_ = false;
   std::optional<sim::Pose> obstacleCard_;
   int compiles_ = 0;
 };

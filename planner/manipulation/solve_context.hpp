@@ -2,7 +2,7 @@
 // What a solve builds before it searches, built once and shared with the replans of its plan:
 // the scenario's models (compiled once, planner/scene_models.hpp), the roadmap (read once), and
 // the level-1 and level-2 worlds for the card where it is (a replan's retries share them; a
-// moved card gets new worlds from copies of the compiled models, not new compiles).
+// moved card gets new worlds on copies of the first worlds' models, not new compiles).
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,18 +30,20 @@ class SolveContext {
   std::shared_ptr<const ManipWorld> manipWorld(const sim::Pose* card, const std::string& savedXml = "");
 
  private:
-  // A world for one card placement (nullopt: the scenario's own), rebuilt when it moves.
+  // The worlds of one level: the first, made on the compiled model itself with the scenario's
+  // card placement, whose model later worlds copy, and the one for the card's latest placement
+  // (nullopt: the model's own), rebuilt when the card moves.
   template <class W>
-  struct ForCard {
+  struct Worlds {
+    std::shared_ptr<const W> first, current;
     std::optional<sim::Pose> card;
-    std::shared_ptr<const W> world;
-    bool fits(const sim::Pose* c) const;
+    bool fits(const std::optional<sim::Pose>& c) const;
   };
 
   SceneModels models_;
   std::shared_ptr<Roadmap> roadmap_;
-  ForCard<RingWorld> ring_;
-  ForCard<ManipWorld> manip_;
+  Worlds<RingWorld> ring_;
+  Worlds<ManipWorld> manip_;
 };
 
 }  // namespace tangle::planner
