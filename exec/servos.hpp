@@ -1,7 +1,7 @@
 #pragma once
 // The robot's side of playback: every plan joint found in the model with its actuator, the
 // reference q_plan(t) / q̇_plan(t) between samples, the position-servo commands with velocity
-// feed-forward, and gravity compensation of the arms (sim/executor.hpp says why each).
+// feed-forward, and gravity compensation of the arms (exec/executor.hpp says why each).
 #include <mujoco/mujoco.h>
 
 #include <string>

@@ -1,5 +1,5 @@
 // Issue 5's gate: every problem's plan, on two seeds, carried out in MuJoCo physics (gravity on,
-// position servos, grasp welds) ends at the goal with no deep penetration (sim/executor verdict),
+// position servos, grasp welds) ends at the goal with no deep penetration (exec/ verdict),
 // and the numbers in execution.json agree with the verdict.
 #include <gtest/gtest.h>
 

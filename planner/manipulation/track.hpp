@@ -25,7 +25,7 @@ struct Mark {
   size_t frame;  // the event happens at this frame
   plan::EventType type;
   Arm arm;
-  int graspId;   // a release's id is filled in from the arm's grasp (toPlan)
+  int graspId;   // a release's id is filled in from the arm's grasp (fillPlan)
 };
 
 // A free arm motion inside a track: frames [first, first + count) interpolate `waypoints` for
