@@ -1,10 +1,11 @@
-// `tangle render DIR [--size WxH] [--fps N] [--camera NAME]`: re-run a solved plan through the
-// physics (DIR/plan.json on DIR/scene.xml) and film it: DIR/frames/frame_NNNNN.png,
-// DIR/video.mp4 and the verdict DIR/execution.json. The video is written either way; exit 1
+// `tangle render DIR [--size WxH] [--fps N] [--camera NAME] [--quality draft|default|high]
+// [--render-threads N]`: re-run a solved plan through the physics (DIR/plan.json on DIR/scene.xml)
+// and film it: DIR/frames/frame_NNNNN.png, DIR/video.mp4 and the verdict DIR/execution.json. The video is written either way; exit 1
 // when the verdict fails (a failed run is worth watching, but it is still a failure).
 // `tangle execute DIR`: the same physics without rendering; writes DIR/execution.json and exits
 // 1 when the verdict fails.
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -16,8 +17,8 @@
 
 #include "apps/commands.hpp"
 #include "planner/scenario.hpp"
+#include "render/quality.hpp"
 #include "render/video.hpp"
-#include "planner/scenario.hpp"
 #include "sim/error.hpp"
 #include "sim/executor.hpp"
 #include "sim/plan.hpp"
@@ -32,6 +33,8 @@ struct RenderArgs {
   std::string size = "640x480";
   double fps = 30;
   std::string camera;
+  std::string quality = "default";
+  int renderThreads = 0;
 };
 
 std::optional<std::pair<int, int>> parseSize(const std::string& s) {
@@ -99,15 +102,26 @@ void clearFrames(const fs::path& frames) {
     if (e.is_regular_file() && std::regex_match(e.path().filename().string(), re)) fs::remove(e.path());
 }
 
+// CPU seconds (user + system) of this process's threads, or of its waited-for children (ffmpeg).
+double cpuSeconds(int who) {
+  rusage u{};
+  ::getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 int runRender(const RenderArgs& a) {
   const auto size = parseSize(a.size);
   if (!size) throw InputError("--size", "", "expected WxH with 16..8192 each, got '" + a.size + "'");
+  const render::RenderQuality quality = render::renderQuality(a.quality, "--quality");
   const Loaded l = loadRun(a.dir);
 
   render::RenderSinkOptions ro;
   ro.width = size->first;
   ro.height = size->second;
   ro.fps = a.fps;
+  ro.quality = quality;
+  ro.renderThreads = a.renderThreads;
   ro.where = l.scene;
   // --camera, else the scenario's camera, else the scene's close-up camera if it has one, else
   // the free default.
@@ -135,22 +149,28 @@ int runRender(const RenderArgs& a) {
   clearFrames(frames);
   ro.framesDir = frames.string();
   ro.videoPath = (fs::path(a.dir) / "video.mp4").string();
+  const double cpu0 = cpuSeconds(RUSAGE_SELF), childCpu0 = cpuSeconds(RUSAGE_CHILDREN);
   render::RenderSink sink(ro);
 
   sim::ExecOptions eo;
   eo.frameRate = a.fps;
   const sim::ExecutionResult r = sim::execute(l.plan, l.scene, eo, &sink);
+  const double cpu = cpuSeconds(RUSAGE_SELF) - cpu0, ffmpegCpu = cpuSeconds(RUSAGE_CHILDREN) - childCpu0;
   const std::string out = (fs::path(a.dir) / "execution.json").string();
   writeJson(out, r.toJson());
   printVerdict(r, out);
-  // PNG and video writing run on the sink's writer thread, overlapping the rendering, so the
-  // throughput is frames over the wall time of the whole filmed run (physics included).
+  // Rendering, PNG and video writing overlap the physics on other threads, so the throughput is
+  // frames over the wall time of the whole filmed run (physics included). CPU per frame (all
+  // threads of this process, and ffmpeg's) is what a loaded machine does not change much.
   const int n = std::max(1, sink.frames());
-  std::printf("%d frames %dx%d at %g fps -> %s, %s/frame_*.png in %.1f s, %.1f frames/s (per frame: render %.1f ms; "
-              "writer thread png %.1f ms, encode %.1f ms; waited for the writer %.1f ms)\n",
-              sink.frames(), ro.width, ro.height, a.fps, ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(),
-              sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0, 1e3 * sink.renderSeconds() / n,
-              1e3 * sink.pngSeconds() / n, 1e3 * sink.encodeSeconds() / n, 1e3 * sink.waitSeconds() / n);
+  std::printf("%d frames %dx%d at %g fps, quality %s, %d render threads -> %s, %s/frame_*.png in %.1f s, "
+              "%.1f frames/s; CPU per frame %.1f ms (tangle %.1f, ffmpeg %.1f); per frame: physics thread "
+              "recording %.2f ms, waiting %.1f ms; render threads %.1f ms GL, %.1f ms PNG; writer %.1f ms\n",
+              sink.frames(), ro.width, ro.height, a.fps, quality.name.c_str(), sink.renderThreads(),
+              ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(),
+              sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0, 1e3 * (cpu + ffmpegCpu) / n,
+              1e3 * cpu / n, 1e3 * ffmpegCpu / n, 1e3 * sink.recordSeconds() / n, 1e3 * sink.waitSeconds() / n,
+              1e3 * sink.renderSeconds() / n, 1e3 * sink.pngSeconds() / n, 1e3 * sink.encodeSeconds() / n);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
 }
 
@@ -174,6 +194,13 @@ void addRenderCommands(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1.0, 240.0));
   render->add_option("--camera", a->camera, "model camera (default: card_close if the scene has it)");
+  render->add_option("--quality", a->quality, "draft (no shadows or anti-aliasing), default, high")
+      ->capture_default_str();
+  render->add_option("--render-threads", a->renderThreads,
+                     "GL contexts rendering alternate frames (0: one per core, at most " +
+                         std::to_string(render::kMaxRenderThreads) + ")")
+      ->capture_default_str()
+      ->check(CLI::Range(0, render::kMaxRenderThreads));
   render->callback([a] {
     const int rc = runRender(*a);
     if (rc) throw CLI::RuntimeError(rc);

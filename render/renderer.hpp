@@ -1,9 +1,10 @@
 #pragma once
 // Off-screen rendering of a MuJoCo scene to an RGB image.
 //
-// THREADING: single-threaded. An OffscreenRenderer owns an OpenGL context (OSMesa today), which
-// must be created, used and destroyed on one thread. Render from one thread only; planning
-// threads must hand states to that thread rather than render themselves.
+// THREADING: an OffscreenRenderer owns an OpenGL context (OSMesa today), which must be created,
+// used and destroyed on one thread. Several renderers, each on its own thread, may render at
+// once (one GL context each). Other threads hand them states as a FrameScene: SceneRecorder
+// turns an mjData into one on the thread that owns the mjData (video.hpp's RenderSink does this).
 //
 // Reuse: construct once, call render() for many frames (video). All GL objects (context,
 // mjrContext buffers, fonts, mesh/texture uploads) and the mjvScene are allocated once in the
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "render/quality.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::render {
@@ -48,13 +50,52 @@ struct CameraSpec {
   }
 };
 
+// One frame's abstract scene (what mjv_updateScene makes of an mjData), detached from the mjData:
+// recorded on the thread that steps the physics, drawn later by a renderer on its GL thread.
+struct FrameScene {
+  std::vector<mjvGeom> geoms;
+  int nlight = 0;
+  std::array<mjvLight, mjMAXLIGHT> lights{};
+  std::array<mjvGLCamera, 2> camera{};
+  std::vector<float> skinvert, skinnormal;  // skinned meshes' vertices (models with skins)
+};
+
+// Records FrameScenes of one model: an mjvScene and the visibility options, no GL. Use it on the
+// thread that owns the mjData (mjv_updateScene reads the model and the data).
+class SceneRecorder {
+ public:
+  // `m` must outlive the recorder; `where` names the model in error messages.
+  explicit SceneRecorder(const mjModel* m, std::string where = "model");
+  ~SceneRecorder();
+  SceneRecorder(const SceneRecorder&) = delete;
+  SceneRecorder& operator=(const SceneRecorder&) = delete;
+
+  // Geom groups as OffscreenRenderer::setGeomGroupVisible.
+  void setGeomGroupVisible(int group, bool visible);
+  bool geomGroupVisible(int group) const;
+
+  // The scene of the state in `d` (after mj_forward / mj_kinematics) seen from `camera`.
+  // Throws InputError(where, "camera '<name>'", "not found ...") for an unknown camera.
+  void record(const mjData* d, const CameraSpec& camera, FrameScene& out);
+
+  const mjModel* model() const { return m_; }
+
+ private:
+  const mjModel* m_;
+  std::string where_;
+  mjvScene scene_;
+  mjvOption opt_;
+};
+
 class OffscreenRenderer {
  public:
   // `m` must outlive the renderer and keep its sizes (mjData passed to render() is for `m`).
-  // If m->vis.global.offwidth/offheight are smaller than width/height, the renderer works on a
-  // private copy of the model with them enlarged; the caller's model is never modified.
-  // `where` names the model in error messages (e.g. its file path).
-  OffscreenRenderer(const mjModel* m, int width, int height, std::string where = "model");
+  // If m->vis.global.offwidth/offheight are smaller than width/height, or `quality` asks for
+  // another shadow-map size or sample count than the model's, the renderer works on a private
+  // copy of the model (renderModel()); the caller's model is never modified. Without `quality`
+  // the model's own settings are used. `where` names the model in error messages.
+  OffscreenRenderer(const mjModel* m, int width, int height, std::string where = "model",
+                    std::optional<RenderQuality> quality = std::nullopt);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -73,15 +114,28 @@ class OffscreenRenderer {
   Image render(const mjData* d, const CameraSpec& camera,
                const std::vector<std::string>& overlayLines = {});
 
+  // Renders a recorded scene of this renderer's model (or of a copy of it, renderModel()).
+  Image render(const FrameScene& scene, const std::vector<std::string>& overlayLines = {});
+
+  // The model whose sizes and quality a renderer of `width` x `height` at `quality` needs: `m`
+  // itself (nullptr returned) when it already fits, else a copy with offwidth/offheight and
+  // vis.quality set. Renderers on several threads can share one such copy (read-only).
+  static sim::ModelPtr renderModel(const mjModel* m, int width, int height,
+                                   const std::optional<RenderQuality>& quality);
+
  private:
+  Image draw(const std::vector<std::string>& overlayLines);  // scene_ filled: GL work, pixels
+
   const mjModel* m_;            // the model rendered (caller's or ownModel_)
-  sim::ModelPtr ownModel_;      // private copy when the offscreen buffer had to be enlarged
+  sim::ModelPtr ownModel_;      // private copy with the offscreen buffer and quality it needs
   int width_, height_;
   std::string where_;
+  std::optional<RenderQuality> quality_;
+  SceneRecorder recorder_;      // for render(mjData): the caller's model
+  FrameScene frame_;            // scratch of render(mjData)
   std::unique_ptr<GlContext> gl_;
   mjvScene scene_;
   mjrContext con_;
-  mjvOption opt_;
   std::vector<unsigned char> scratch_;  // bottom-up pixels from mjr_readPixels
 };
 

@@ -146,32 +146,68 @@ std::vector<std::string> overlayLines(const sim::FrameInfo& info) {
           "grasps: " + std::to_string(info.graspCount)};
 }
 
+int defaultRenderThreads() {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return std::clamp(static_cast<int>(cores), 1, kMaxRenderThreads);
+}
+
 RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
+  if (o_.renderThreads < 0 || o_.renderThreads > kMaxRenderThreads)
+    throw InputError("render threads", "", "must be 0 (one per core) to " + std::to_string(kMaxRenderThreads) +
+                                               ", got " + std::to_string(o_.renderThreads));
+  threads_ = o_.renderThreads > 0 ? o_.renderThreads : defaultRenderThreads();
   tty_ = ::isatty(STDERR_FILENO) == 1;
   if (!o_.framesDir.empty()) std::filesystem::create_directories(o_.framesDir);
   if (!o_.videoPath.empty()) video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps);
-  // Frames waiting for the writer: enough to ride out a slow PNG, at most 64 MB of pixels.
-  constexpr size_t kMaxQueuedBytes = size_t{64} << 20;
+  // Frames between frame() and the video: two per render thread (one rendering, one waiting) and
+  // two for the writer, at most 64 MB of pixels (but at least one per render thread and one more).
+  constexpr size_t kMaxPipelineBytes = size_t{64} << 20;
   const size_t frameBytes = static_cast<size_t>(o_.width) * static_cast<size_t>(o_.height) * 3;
-  maxQueued_ = std::clamp<size_t>(kMaxQueuedBytes / std::max<size_t>(frameBytes, 1), 1, 4);
-  if (!o_.framesDir.empty() || video_) writer_ = std::thread([this] { writerLoop(); });
+  const long byBytes = static_cast<long>(kMaxPipelineBytes / std::max<size_t>(frameBytes, 1));
+  maxInFlight_ = std::clamp<long>(byBytes, threads_ + 1, 2L * threads_ + 2);
   start_ = now();
 }
 
-RenderSink::~RenderSink() { stopWriter(/*drain=*/false); }
+RenderSink::~RenderSink() { stopThreads(/*drain=*/false); }
 
-void RenderSink::stopWriter(bool drain) {
-  if (!writer_.joinable()) return;
+void RenderSink::start(const sim::FrameInfo& info) {
+  model_ = info.m;
+  recorder_ = std::make_unique<SceneRecorder>(info.m, o_.where);
+  // The render threads read only this copy, never the model the physics thread changes (welds,
+  // a moved card): those changes reach the picture through the recorded scene.
+  renderModel_ = OffscreenRenderer::renderModel(info.m, o_.width, o_.height, o_.quality);
+  if (!renderModel_) {
+    renderModel_.reset(mj_copyModel(nullptr, info.m));
+    if (!renderModel_) throw MujocoError("mj_copyModel failed");
+  }
+  for (int k = 0; k < threads_; ++k) renderers_.emplace_back([this, k] { renderLoop(k); });
+  if (video_) writer_ = std::thread([this] { writerLoop(); });
+}
+
+void RenderSink::fail(std::exception_ptr e) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = e;
+    todo_.clear();
+    rendered_.clear();
+  }
+  wake_.notify_all();
+}
+
+void RenderSink::stopThreads(bool drain) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
     if (!drain) drop_ = true;
   }
   wake_.notify_all();
-  writer_.join();
+  for (std::thread& t : renderers_)
+    if (t.joinable()) t.join();
+  renderers_.clear();
+  if (writer_.joinable()) writer_.join();
 }
 
-void RenderSink::rethrowWriterError() {
+void RenderSink::rethrowError() {
   std::exception_ptr e;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -180,46 +216,83 @@ void RenderSink::rethrowWriterError() {
   if (e) std::rethrow_exception(e);
 }
 
-void RenderSink::writerLoop() {
-  for (;;) {
-    Job job;
+void RenderSink::renderLoop(int /*thread*/) {
+  try {
+    OffscreenRenderer renderer(renderModel_.get(), o_.width, o_.height, o_.where, o_.quality);
     {
+      // No thread renders until every context is made (mjr_makeContext reloads MuJoCo's
+      // process-wide GL function table).
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return !queue_.empty() || stop_; });
-      if (drop_ || error_ || queue_.empty()) return;  // stop_ with nothing left (or an abort)
-      job = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    wake_.notify_all();  // room in the queue
-    try {
-      write(job);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      error_ = std::current_exception();
-      queue_.clear();
+      ++ready_;
       wake_.notify_all();
-      return;
+      wake_.wait(lock, [this] { return ready_ == threads_ || error_ || drop_; });
     }
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return !todo_.empty() || stop_ || error_; });
+        if (error_ || drop_ || todo_.empty()) return;  // an error, an abort, or nothing left
+        job = std::move(todo_.front());
+        todo_.pop_front();
+      }
+      const double t0 = now();
+      Image img = renderer.render(job.scene, job.overlay);
+      const double t1 = now();
+      if (!o_.framesDir.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
+        writePng((std::filesystem::path(o_.framesDir) / name).string(), img);
+      }
+      const double t2 = now();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        renderSeconds_ += t1 - t0;
+        pngSeconds_ += t2 - t1;
+        if (video_)
+          rendered_.emplace(job.seq, std::move(img));
+        else
+          ++nextWrite_;  // nothing to keep in order: the frame is done
+      }
+      wake_.notify_all();
+    }
+  } catch (...) {
+    fail(std::current_exception());
   }
 }
 
-void RenderSink::write(const Job& job) {
-  double t0 = now(), png = 0, encode = 0;
-  if (!o_.framesDir.empty()) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
-    writePng((std::filesystem::path(o_.framesDir) / name).string(), job.img);
-    const double t1 = now();
-    png = t1 - t0;
-    t0 = t1;
+void RenderSink::writerLoop() {
+  try {
+    for (;;) {
+      Image img;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] {
+          return rendered_.count(nextWrite_) || error_ || drop_ || (stop_ && nextWrite_ == nextSeq_);
+        });
+        if (error_ || drop_ || !rendered_.count(nextWrite_)) return;  // an error, an abort, or all written
+        auto it = rendered_.find(nextWrite_);
+        img = std::move(it->second);
+        rendered_.erase(it);
+      }
+      const double t0 = now();
+      video_->write(img);
+      const double t1 = now();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        encodeSeconds_ += t1 - t0;
+        ++nextWrite_;
+      }
+      wake_.notify_all();
+    }
+  } catch (...) {
+    fail(std::current_exception());
   }
-  if (video_) {
-    video_->write(job.img);
-    encode = now() - t0;
-  }
+}
+
+double RenderSink::renderSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  pngSeconds_ += png;
-  encodeSeconds_ += encode;
+  return renderSeconds_;
 }
 
 double RenderSink::pngSeconds() const {
@@ -233,31 +306,33 @@ double RenderSink::encodeSeconds() const {
 }
 
 void RenderSink::frame(const sim::FrameInfo& info) {
-  rethrowWriterError();
-  if (!renderer_) {
-    model_ = info.m;
-    renderer_ = std::make_unique<OffscreenRenderer>(info.m, o_.width, o_.height, o_.where);
+  rethrowError();
+  if (!recorder_) {
+    start(info);
   } else if (info.m != model_) {
     throw std::logic_error("RenderSink: frames of two different models");
   }
   const double t0 = now();
   if (firstFrame_ < 0) firstFrame_ = t0;
+  Job job;
+  job.index = info.frameIndex;
+  recorder_->record(info.d, o_.camera, job.scene);
   // The renderer's overlay font is fixed (150 % scale, ~25 px a line): below 240 px of height
   // four lines would cover the picture, so small previews go without.
-  Image img = renderer_->render(info.d, o_.camera,
-                                o_.height >= kMinOverlayHeight ? overlayLines(info) : std::vector<std::string>{});
+  if (o_.height >= kMinOverlayHeight) job.overlay = overlayLines(info);
   const double t1 = now();
-  renderSeconds_ += t1 - t0;
-  if (writer_.joinable()) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return queue_.size() < maxQueued_ || error_; });
-      if (!error_) queue_.push_back(Job{std::move(img), info.frameIndex});
+  recordSeconds_ += t1 - t0;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [this] { return nextSeq_ - nextWrite_ < maxInFlight_ || error_; });
+    if (!error_) {
+      job.seq = nextSeq_++;
+      todo_.push_back(std::move(job));
     }
-    wake_.notify_all();
-    waitSeconds_ += now() - t1;
-    rethrowWriterError();
   }
+  wake_.notify_all();
+  waitSeconds_ += now() - t1;
+  rethrowError();
   ++frames_;
   if (o_.progress) progress(info, false);
 }
@@ -284,8 +359,8 @@ void RenderSink::progress(const sim::FrameInfo& info, bool last) {
 }
 
 void RenderSink::finish() {
-  stopWriter(/*drain=*/true);  // every queued frame written (or the writer's error kept)
-  rethrowWriterError();
+  stopThreads(/*drain=*/true);  // every recorded frame rendered and written (or the error kept)
+  rethrowError();
   if (video_) {
     const double t0 = now();
     video_->close();

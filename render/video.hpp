@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -55,72 +56,98 @@ struct RenderSinkOptions {
   int width = 640, height = 480;
   double fps = 30;              // must equal the executor's ExecOptions::frameRate
   CameraSpec camera;            // empty name + no fields: the free default camera
+  RenderQuality quality = renderQuality("default");
+  int renderThreads = 0;        // GL contexts rendering alternate frames; 0: defaultRenderThreads()
   std::string framesDir;        // "" = no PNG frames
   std::string videoPath;        // "" = no video
   bool progress = true;         // progress on stderr (bar on a terminal, lines otherwise)
   std::string where = "model";  // names the model in errors
 };
 
+// Render threads when RenderSinkOptions::renderThreads is 0: one per core, at most
+// kMaxRenderThreads (docs/rendering.md: two contexts keep two cores busy where one keeps ~1.2).
+constexpr int kMaxRenderThreads = 4;
+int defaultRenderThreads();
+
 // Overlay text for one frame: problem, time, phase (and holder), grasp count.
 std::vector<std::string> overlayLines(const sim::FrameInfo& info);
 
-// Renders every frame it is given with one OffscreenRenderer (created on the first frame, on
-// the calling thread) and writes the PNG and/or the video frame. The overlay is drawn on frames
-// at least 240 px tall (the renderer's font is fixed; on smaller ones it would hide the scene).
+// Films an executor run: each frame it is given is recorded as a FrameScene on the calling
+// (physics) thread, rendered by one of `renderThreads` render threads (each with its own GL
+// context and OffscreenRenderer, sharing one read-only model copy), written as a PNG by that
+// thread, and passed to the video in frame order. The overlay is drawn on frames at least
+// 240 px tall (the renderer's font is fixed; on smaller ones it would hide the scene).
 //
-// Threads: rendering stays on the calling thread (the GL rule, renderer.hpp). Writing a frame
-// (PNG encoding, the pipe to ffmpeg) is done by one writer thread, in frame order, while the
-// calling thread renders the next frames; at most a few frames (<= 64 MB) wait for it, then
-// frame() blocks. An error of the writer (a PNG that cannot be written, ffmpeg gone) is thrown
-// by the next frame() or by finish(), with its original type.
+// Threads: the calling thread only steps the physics and records scenes (mjv_updateScene).
+// Render threads take frames in turn; the pipe to ffmpeg is fed by one writer thread, strictly
+// in frame order (frames finished early wait for the ones before them). At most a few frames
+// (<= 64 MB of pixels, 2 per render thread + 2) are between frame() and the video, then
+// frame() blocks. An error on any thread (a PNG that cannot be written, ffmpeg gone, a GL
+// failure) is thrown by the next frame() or by finish(), with its original type.
 class RenderSink : public sim::FrameSink {
  public:
   explicit RenderSink(RenderSinkOptions options);
-  ~RenderSink() override;  // stops the writer (dropping unwritten frames) if finish() was not called
+  ~RenderSink() override;  // stops all threads (dropping unwritten frames) if finish() was not called
 
   void frame(const sim::FrameInfo& info) override;
   void finish() override;  // writes the remaining frames, closes the video (throws if ffmpeg failed)
 
   int frames() const { return frames_; }
-  // Seconds, summed over frames. renderSeconds: the calling thread in the renderer; png and
-  // encode: the writer thread (they overlap rendering); waitSeconds: the calling thread blocked
-  // on a full queue; wallSeconds: from the first frame to the end of finish() (physics included).
-  double renderSeconds() const { return renderSeconds_; }
-  double pngSeconds() const;     // (may be read while the writer runs)
+  int renderThreads() const { return threads_; }
+  // Seconds, summed over frames. renderSeconds: render threads in the renderer (GL, overlay,
+  // read-back), pngSeconds: render threads writing PNGs, encodeSeconds: the writer thread's pipe
+  // to ffmpeg (all overlap the physics); recordSeconds: the calling thread recording scenes;
+  // waitSeconds: the calling thread blocked on a full pipeline; wallSeconds: from the first
+  // frame to the end of finish() (physics included).
+  double renderSeconds() const;  // (may be read while the threads run)
+  double pngSeconds() const;
   double encodeSeconds() const;
+  double recordSeconds() const { return recordSeconds_; }
   double waitSeconds() const { return waitSeconds_; }
   double wallSeconds() const { return wallSeconds_; }
 
  private:
   struct Job {
-    Image img;
-    int index = 0;
+    long seq = 0;  // order of arrival: the video's order
+    int index = 0;  // the executor's frame index: the PNG's name
+    FrameScene scene;
+    std::vector<std::string> overlay;
   };
+  void start(const sim::FrameInfo& info);  // first frame: model copy, render and writer threads
   void progress(const sim::FrameInfo& info, bool last);
+  void renderLoop(int thread);
   void writerLoop();
-  void write(const Job& job);  // on the writer thread
-  void stopWriter(bool drain);
-  void rethrowWriterError();
+  void fail(std::exception_ptr e);  // first error wins; wakes everybody
+  void stopThreads(bool drain);
+  void rethrowError();
 
   RenderSinkOptions o_;
-  std::unique_ptr<OffscreenRenderer> renderer_;
+  int threads_ = 1;
   const mjModel* model_ = nullptr;
+  std::unique_ptr<SceneRecorder> recorder_;
+  sim::ModelPtr renderModel_;         // copy with the quality's sizes (nullptr: model_ fits)
   std::unique_ptr<VideoWriter> video_;
   int frames_ = 0;
-  double renderSeconds_ = 0, pngSeconds_ = 0, encodeSeconds_ = 0, waitSeconds_ = 0, wallSeconds_ = 0;
+  double recordSeconds_ = 0, waitSeconds_ = 0, wallSeconds_ = 0;
   double firstFrame_ = -1;
   bool tty_ = false;
   int lastPercent_ = -1;
   double start_ = 0, lastDraw_ = -1;
 
-  // The writer thread, its queue and pngSeconds_ / encodeSeconds_ (guarded by mutex_).
-  std::thread writer_;
+  // Shared by all threads, guarded by mutex_.
   mutable std::mutex mutex_;
-  std::condition_variable wake_;     // writer: a job or stop; frame(): room in the queue
-  std::deque<Job> queue_;
-  size_t maxQueued_ = 1;
+  std::condition_variable wake_;      // any change: a job, a finished frame, room, stop, error
+  std::deque<Job> todo_;              // recorded, not yet rendered
+  std::map<long, Image> rendered_;    // rendered, waiting for the video (by seq)
+  long nextSeq_ = 0;                  // next seq frame() gives out
+  long nextWrite_ = 0;                // next seq the writer passes on
+  long maxInFlight_ = 2;              // seq - nextWrite_ bound
+  int ready_ = 0;                     // render threads with their GL context made
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;
+  double renderSeconds_ = 0, pngSeconds_ = 0, encodeSeconds_ = 0;
+  std::vector<std::thread> renderers_;
+  std::thread writer_;
 };
 
 }  // namespace tangle::render
