@@ -238,6 +238,7 @@ void RenderSink::renderLoop(int /*thread*/) {
       }
       const double t0 = now();
       Image img = renderer.render(job.scene, job.overlay);
+      if (o_.afterRender) o_.afterRender(job.index);
       const double t1 = now();
       if (!o_.framesDir.empty()) {
         char name[32];

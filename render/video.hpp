@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -62,6 +63,9 @@ struct RenderSinkOptions {
   std::string videoPath;        // "" = no video
   bool progress = true;         // progress on stderr (bar on a terminal, lines otherwise)
   std::string where = "model";  // names the model in errors
+  // Called on the render thread right after frame `frameIndex` is drawn (tests use it to make
+  // frames finish out of order).
+  std::function<void(int frameIndex)> afterRender;
 };
 
 // Render threads when RenderSinkOptions::renderThreads is 0: one per core, at most

@@ -1,5 +1,5 @@
-// Off-screen rendering: sizes, colours, row order, cameras, geom groups, PNG round trip, and the
-// `tangle snapshot` command.
+// Off-screen rendering: sizes, colours, row order, cameras, geom groups, quality presets, recorded
+// scenes and renderers on several threads, PNG round trip, and the `tangle snapshot` command.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/png_writer.hpp"
+#include "render/quality.hpp"
 #include "render/renderer.hpp"
 #include "sim/error.hpp"
 #include "sim/world.hpp"
@@ -23,22 +25,28 @@ namespace fs = std::filesystem;
 using tangle::InputError;
 using tangle::render::CameraSpec;
 using tangle::render::Image;
+using tangle::render::FrameScene;
 using tangle::render::OffscreenRenderer;
+using tangle::render::RenderQuality;
+using tangle::render::SceneRecorder;
 
 namespace {
 
 using testutil::slurp;
 
 const std::string kFixture = std::string(TANGLE_SOURCE_DIR) + "/tests/fixtures/render_colors.xml";
+// A red box on a reflective floor under a shadow-casting sun; the model asks for no shadows and
+// no multisampling (tests/fixtures/render_quality.xml).
+const std::string kQualityFixture = std::string(TANGLE_SOURCE_DIR) + "/tests/fixtures/render_quality.xml";
 
 struct Loaded {
   tangle::sim::ModelPtr model;
   tangle::sim::DataPtr data;
 };
 
-Loaded loadFixture() {
+Loaded loadFixture(const std::string& path = kFixture) {
   Loaded l;
-  l.model = tangle::sim::loadModel(kFixture);
+  l.model = tangle::sim::loadModel(path);
   l.data = tangle::sim::makeData(l.model.get());
   mj_forward(l.model.get(), l.data.get());
   return l;
@@ -75,6 +83,45 @@ double variance(const Image& img) {
   const double n = static_cast<double>(img.rgb.size());
   return sum2 / n - (sum / n) * (sum / n);
 }
+
+const unsigned char* pixel(const Image& img, int x, int y) {
+  return &img.rgb[(static_cast<size_t>(y) * img.width + x) * 3];
+}
+
+// What the quality fixture's picture shows (320x240, camera "side"):
+struct Effects {
+  int shadow = 0;      // dark grey pixels: floor in the box's shadow (lit floor is mid grey)
+  int reflection = 0;  // pink pixels: the red box mirrored in the grey floor
+  int blended = 0;     // in the right upper part (box edge on lit floor, no shadow, no mirror
+                       // image): pixels equal to fewer than 2 of their 4 neighbours, i.e. colours
+                       // mixed at an anti-aliased edge (an aliased edge is a staircase of pure colours)
+};
+
+Effects effects(const Image& img) {
+  auto same = [](const unsigned char* p, const unsigned char* q) {
+    return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+  };
+  Effects e;
+  for (int y = 1; y + 1 < img.height; ++y)
+    for (int x = 1; x + 1 < img.width; ++x) {
+      const unsigned char* p = pixel(img, x, y);
+      const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+      e.shadow += hi < 100 && lo > 20 && hi - lo < 12;
+      e.reflection += p[0] > p[1] + 40 && p[1] > 90 && p[2] > 90;
+      if (x >= img.width / 2 && y < img.height * 5 / 8) {
+        const int equal = same(p, pixel(img, x - 1, y)) + same(p, pixel(img, x + 1, y)) +
+                          same(p, pixel(img, x, y - 1)) + same(p, pixel(img, x, y + 1));
+        e.blended += equal < 2;
+      }
+    }
+  return e;
+}
+
+// Thresholds between "has it" and "has it not", from pictures at 320x240: shadow ~2200-2600
+// pixels vs 0, mirror image ~5500 vs < 60 (edge blends), blended edge pixels 170-200 vs < 25.
+bool hasShadow(const Effects& e) { return e.shadow > 1000; }
+bool hasReflection(const Effects& e) { return e.reflection > 1000; }
+bool hasAntiAliasing(const Effects& e) { return e.blended > 80; }
 
 fs::path tempDir() {
   fs::path dir = fs::temp_directory_path() / ("tangle_test_render_" + std::to_string(::getpid()));
@@ -228,6 +275,111 @@ TEST(renderImage, TimingAt640x480) {
   const double median = ms[ms.size() / 2];
   std::printf("render 640x480 median over %zu frames: %.1f ms\n", ms.size(), median);
   RecordProperty("median_ms_640x480", std::to_string(median));
+}
+
+TEST(renderQuality, PresetsByName) {
+  const auto& names = tangle::render::renderQualityNames();
+  ASSERT_EQ(names, (std::vector<std::string>{"draft", "default", "high"}));
+  for (const std::string& n : names) EXPECT_EQ(tangle::render::renderQuality(n).name, n);
+  // The contract of each preset (docs/rendering.md): draft drops shadows and anti-aliasing, the
+  // default keeps both, high is the look of the scene before the presets.
+  const RenderQuality draft = tangle::render::renderQuality("draft");
+  EXPECT_FALSE(draft.shadows());
+  EXPECT_EQ(draft.samples, 0);
+  const RenderQuality normal = tangle::render::renderQuality("default");
+  EXPECT_TRUE(normal.shadows());
+  EXPECT_GT(normal.samples, 0);
+  const RenderQuality high = tangle::render::renderQuality("high");
+  EXPECT_EQ(high.shadowSize, 4096);
+  EXPECT_EQ(high.samples, 4);
+  EXPECT_TRUE(high.reflection);
+  EXPECT_TRUE(high.skybox);
+  try {
+    tangle::render::renderQuality("ultra");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "--quality");
+    EXPECT_NE(std::string(e.what()).find("'ultra'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("draft, default, high"), std::string::npos) << e.what();
+  }
+}
+
+TEST(renderQuality, PicturesShowWhatEachPresetPromises) {
+  Loaded l = loadFixture(kQualityFixture);
+  // Without a quality the model's own settings: no shadow map, no multisampling, a mirror floor.
+  {
+    OffscreenRenderer r(l.model.get(), 320, 240, "fixture");
+    const Effects e = effects(r.render(l.data.get(), CameraSpec::named("side")));
+    EXPECT_FALSE(hasShadow(e)) << e.shadow;
+    EXPECT_FALSE(hasAntiAliasing(e)) << e.blended;
+    EXPECT_TRUE(hasReflection(e)) << e.reflection;
+  }
+  for (const std::string& name : tangle::render::renderQualityNames()) {
+    const RenderQuality q = tangle::render::renderQuality(name);
+    OffscreenRenderer r(l.model.get(), 320, 240, "fixture", q);
+    const Effects e = effects(r.render(l.data.get(), CameraSpec::named("side")));
+    EXPECT_EQ(hasShadow(e), q.shadows()) << name << ": " << e.shadow << " shadow pixels";
+    EXPECT_EQ(hasAntiAliasing(e), q.samples > 0) << name << ": " << e.blended << " blended pixels";
+    EXPECT_EQ(hasReflection(e), q.reflection) << name << ": " << e.reflection << " mirror pixels";
+  }
+  EXPECT_EQ(l.model->vis.quality.shadowsize, 0);  // the caller's model untouched
+  EXPECT_EQ(l.model->vis.quality.offsamples, 0);
+}
+
+TEST(renderScene, RecordedSceneRendersLikeTheState) {
+  Loaded l = loadFixture();
+  OffscreenRenderer r(l.model.get(), 160, 100);
+  const Image direct = r.render(l.data.get(), CameraSpec::named("front"));
+  SceneRecorder rec(l.model.get());
+  FrameScene scene;
+  rec.record(l.data.get(), CameraSpec::named("front"), scene);
+  EXPECT_EQ(r.render(scene).rgb, direct.rgb);
+  // The scene is a copy: moving the sphere afterwards changes neither it nor its picture.
+  l.data->qpos[0] = 0.8;
+  mj_forward(l.model.get(), l.data.get());
+  EXPECT_EQ(r.render(scene).rgb, direct.rgb);
+  EXPECT_NE(r.render(l.data.get(), CameraSpec::named("front")).rgb, direct.rgb);
+  // Geom groups are the recorder's: the collision box appears in a scene recorded with group 3.
+  rec.setGeomGroupVisible(3, true);
+  rec.record(l.data.get(), CameraSpec::named("front"), scene);
+  EXPECT_GT(countHue(r.render(scene), Hue::Green), 50);
+  EXPECT_THROW(rec.record(l.data.get(), CameraSpec::named("nope"), scene), InputError);
+}
+
+TEST(renderScene, RenderersOnTwoThreadsMatchOneThread) {
+  // Scenes recorded on this thread, drawn by two renderers with their own GL contexts at the
+  // same time: the same pixels as one renderer drawing them all.
+  Loaded l = loadFixture(kQualityFixture);
+  const RenderQuality q = tangle::render::renderQuality("default");
+  SceneRecorder rec(l.model.get());
+  std::vector<FrameScene> scenes(6);
+  const int box = mj_name2id(l.model.get(), mjOBJ_GEOM, "red_box");
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    l.model->geom_pos[3 * box] = -0.3 + 0.12 * static_cast<double>(k);
+    mj_forward(l.model.get(), l.data.get());
+    rec.record(l.data.get(), CameraSpec::named("side"), scenes[k]);
+  }
+  std::vector<Image> reference;
+  {
+    OffscreenRenderer r(l.model.get(), 160, 120, "fixture", q);
+    for (const FrameScene& s : scenes) reference.push_back(r.render(s));
+  }
+  for (size_t k = 1; k < reference.size(); ++k) EXPECT_NE(reference[k].rgb, reference[k - 1].rgb);
+  std::vector<Image> got(scenes.size());
+  std::vector<std::string> errors(2);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        OffscreenRenderer r(l.model.get(), 160, 120, "fixture", q);
+        for (size_t k = static_cast<size_t>(t); k < scenes.size(); k += 2) got[k] = r.render(scenes[k]);
+      } catch (const std::exception& e) {
+        errors[static_cast<size_t>(t)] = e.what();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (const std::string& e : errors) EXPECT_EQ(e, "");
+  for (size_t k = 0; k < scenes.size(); ++k) EXPECT_EQ(got[k].rgb, reference[k].rgb) << "frame " << k;
 }
 
 TEST(renderPng, RoundTripIsBitExact) {

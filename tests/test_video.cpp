@@ -1,8 +1,10 @@
-// Video output (render/video): ffmpeg pipe, frame PNGs, and `tangle render` on a short run.
+// Video output (render/video): ffmpeg pipe, frame PNGs, the render pipeline's frame order across
+// render threads, and `tangle render` on a short run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,9 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/png_writer.hpp"
+#include "render/quality.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
 #include "sim/plan.hpp"
@@ -27,6 +31,7 @@ using tangle::render::VideoWriter;
 namespace {
 
 const std::string kScene = std::string(TANGLE_SOURCE_DIR) + "/models/scene.xml";
+const std::string kColors = std::string(TANGLE_SOURCE_DIR) + "/tests/fixtures/render_colors.xml";
 
 fs::path tempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("tangle_test_video_" + std::to_string(::getpid())) / name;
@@ -124,6 +129,25 @@ tangle::sim::Plan shortPlan() {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// Every frame of a video decoded to RGB (ffmpeg), w x h each.
+std::vector<Image> decodeVideo(const fs::path& video, int w, int h) {
+  const std::string raw = capture("ffmpeg -v error -i '" + video.string() + "' -f rawvideo -pix_fmt rgb24 -");
+  const size_t bytes = static_cast<size_t>(w) * h * 3;
+  std::vector<Image> frames;
+  for (size_t at = 0; at + bytes <= raw.size(); at += bytes) {
+    Image img{w, h, {}};
+    img.rgb.assign(raw.begin() + static_cast<long>(at), raw.begin() + static_cast<long>(at + bytes));
+    frames.push_back(std::move(img));
+  }
+  return frames;
+}
+
+double meanAbsDiff(const Image& a, const Image& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(static_cast<int>(a.rgb[i]) - static_cast<int>(b.rgb[i]));
+  return sum / static_cast<double>(a.rgb.size());
+}
+
 }  // namespace
 
 TEST(videoWriter, EncodesTheFramesItIsGiven) {
@@ -216,6 +240,113 @@ TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: retreat (held: right)");
 }
 
+// The pipeline on its own: frames of a moving sphere given to a RenderSink with two render
+// threads, every even frame held back on its render thread so that odd frames finish first.
+// Each PNG must be exactly the picture of its own state, and the video must show them in order.
+TEST(renderSink, FramesStayInOrderAcrossRenderThreads) {
+  using namespace tangle;
+  const fs::path dir = tempDir("sink");
+  sim::ModelPtr model = sim::loadModel(kColors);
+  const mjModel* m = model.get();
+  sim::DataPtr data = sim::makeData(m);
+  const int w = 96, h = 64, n = 12;
+  const render::RenderQuality quality = render::renderQuality("default");
+  auto place = [&](int k) {
+    data->qpos[0] = -0.9 + 0.15 * k;  // the sphere ("ring", free joint) slides along x
+    mj_forward(m, data.get());
+  };
+  std::vector<Image> reference;
+  {
+    render::OffscreenRenderer r(m, w, h, "fixture", quality);
+    for (int k = 0; k < n; ++k) {
+      place(k);
+      reference.push_back(r.render(data.get(), render::CameraSpec::named("front")));
+    }
+  }
+  for (int k = 1; k < n; ++k) ASSERT_GT(meanAbsDiff(reference[k], reference[k - 1]), 0.5) << k;
+
+  render::RenderSinkOptions o;
+  o.width = w;
+  o.height = h;
+  o.fps = 10;
+  o.camera = render::CameraSpec::named("front");
+  o.quality = quality;
+  o.renderThreads = 2;
+  o.framesDir = (dir / "frames").string();
+  o.videoPath = (dir / "v.mp4").string();
+  o.progress = false;
+  o.where = kColors;
+  o.afterRender = [](int index) {
+    if (index % 2 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  };
+  render::RenderSink sink(o);
+  for (int k = 0; k < n; ++k) {
+    place(k);
+    sim::FrameInfo fi;
+    fi.m = m;
+    fi.d = data.get();
+    fi.frameIndex = k;
+    fi.frameCount = n;
+    fi.time = k / 10.0;
+    sink.frame(fi);
+  }
+  sink.finish();
+  EXPECT_EQ(sink.frames(), n);
+  EXPECT_EQ(sink.renderThreads(), 2);
+
+  for (int k = 0; k < n; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    EXPECT_EQ(render::readPng((dir / "frames" / name).string()).rgb, reference[k].rgb) << name;
+  }
+  const std::vector<Image> video = decodeVideo(dir / "v.mp4", w, h);
+  ASSERT_EQ(static_cast<int>(video.size()), n);
+  for (int k = 0; k < n; ++k) {  // H.264 is lossy: frame k is nearest to picture k
+    int best = 0;
+    for (int j = 1; j < n; ++j)
+      if (meanAbsDiff(video[k], reference[j]) < meanAbsDiff(video[k], reference[best])) best = j;
+    EXPECT_EQ(best, k) << "video frame " << k;
+  }
+}
+
+TEST(renderSink, RenderThreadErrorsReachTheCaller) {
+  using namespace tangle;
+  const fs::path dir = tempDir("sinkerror");
+  // A folder where frame 3's PNG should go: writing it fails on a render thread.
+  fs::create_directories(dir / "frames" / "frame_00003.png");
+  sim::ModelPtr model = sim::loadModel(kColors);
+  sim::DataPtr data = sim::makeData(model.get());
+  mj_forward(model.get(), data.get());
+  render::RenderSinkOptions o;
+  o.width = 64;
+  o.height = 48;
+  o.quality = render::renderQuality("draft");
+  o.renderThreads = 2;
+  o.framesDir = (dir / "frames").string();
+  o.progress = false;
+  render::RenderSink sink(o);
+  auto run = [&] {
+    for (int k = 0; k < 40; ++k) {
+      sim::FrameInfo fi;
+      fi.m = model.get();
+      fi.d = data.get();
+      fi.frameIndex = k;
+      fi.frameCount = 40;
+      sink.frame(fi);
+    }
+    sink.finish();
+  };
+  try {
+    run();
+    ADD_FAILURE() << "the failed PNG was not reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame_00003.png"), std::string::npos) << e.what();
+  }
+  render::RenderSinkOptions tooMany;
+  tooMany.renderThreads = render::kMaxRenderThreads + 1;
+  EXPECT_THROW(render::RenderSink{tooMany}, InputError);
+}
+
 TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   const fs::path dir = tempDir("run");
   {
@@ -259,6 +390,7 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_EQ(j["frames"].get<int>(), expected);
   EXPECT_TRUE(j["passed"].get<bool>()) << j["reasons"].dump();
+  EXPECT_NE(out.find("quality default"), std::string::npos) << out;
   // Not a terminal here: plain progress lines, not a bar.
   EXPECT_NE(out.find("render: "), std::string::npos) << out;
   EXPECT_EQ(out.find('\r'), std::string::npos);
@@ -282,4 +414,11 @@ TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
   EXPECT_EQ(rc, 2) << out;
   out = capture(quote(TANGLE_BINARY) + " render " + quote((dir / "nothere").string()) + " 2>&1", &rc);
   EXPECT_EQ(rc, 2) << out;
+  out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --quality ultra 2>&1", &rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("--quality"), std::string::npos) << out;
+  EXPECT_NE(out.find("'ultra'"), std::string::npos) << out;
+  out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --render-threads 9 2>&1", &rc);
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_NE(out.find("--render-threads"), std::string::npos) << out;
 }
