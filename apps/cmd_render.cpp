@@ -154,23 +154,28 @@ int runRender(const RenderArgs& a) {
 
   sim::ExecOptions eo;
   eo.frameRate = a.fps;
+  const double physicsCpu0 = render::threadCpuSeconds();
   const sim::ExecutionResult r = sim::execute(l.plan, l.scene, eo, &sink);
+  const double physicsCpu = render::threadCpuSeconds() - physicsCpu0;
   const double cpu = cpuSeconds(RUSAGE_SELF) - cpu0, ffmpegCpu = cpuSeconds(RUSAGE_CHILDREN) - childCpu0;
   const std::string out = (fs::path(a.dir) / "execution.json").string();
   writeJson(out, r.toJson());
   printVerdict(r, out);
   // Rendering, PNG and video writing overlap the physics on other threads, so the throughput is
-  // frames over the wall time of the whole filmed run (physics included). CPU per frame (all
-  // threads of this process, and ffmpeg's) is what a loaded machine does not change much.
+  // frames over the wall time of the whole filmed run (physics included). CPU per frame is what a
+  // loaded machine changes least: this process (the physics thread, the render threads, the rest:
+  // the video writer, GL helper threads, start-up) and ffmpeg.
   const int n = std::max(1, sink.frames());
+  const double renderCpu = sink.renderCpuSeconds() + sink.pngCpuSeconds();
   std::printf("%d frames %dx%d at %g fps, quality %s, %d render threads -> %s, %s/frame_*.png in %.1f s, "
-              "%.1f frames/s; CPU per frame %.1f ms (tangle %.1f, ffmpeg %.1f); per frame: physics thread "
-              "recording %.2f ms, waiting %.1f ms; render threads %.1f ms GL, %.1f ms PNG; writer %.1f ms\n",
+              "%.1f frames/s; CPU per frame %.1f ms: physics thread %.1f, render threads %.1f (GL %.1f, PNG %.1f), "
+              "other %.1f, ffmpeg %.1f; physics thread waited %.1f ms per frame\n",
               sink.frames(), ro.width, ro.height, a.fps, quality.name.c_str(), sink.renderThreads(),
               ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(),
               sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0, 1e3 * (cpu + ffmpegCpu) / n,
-              1e3 * cpu / n, 1e3 * ffmpegCpu / n, 1e3 * sink.recordSeconds() / n, 1e3 * sink.waitSeconds() / n,
-              1e3 * sink.renderSeconds() / n, 1e3 * sink.pngSeconds() / n, 1e3 * sink.encodeSeconds() / n);
+              1e3 * physicsCpu / n, 1e3 * renderCpu / n, 1e3 * sink.renderCpuSeconds() / n,
+              1e3 * sink.pngCpuSeconds() / n, 1e3 * (cpu - physicsCpu - renderCpu) / n, 1e3 * ffmpegCpu / n,
+              1e3 * sink.waitSeconds() / n);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
 }
 

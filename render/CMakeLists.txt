@@ -1,5 +1,6 @@
 # Off-screen rendering. Only gl_context_osmesa.cpp knows about OSMesa.
 add_library(tangle_render
+  antialias.cpp
   gl_context_osmesa.cpp
   renderer.cpp
   png_writer.cpp

@@ -33,4 +33,10 @@ class GlContext {
 // 24-bit depth and 8-bit stencil, and makes it current. Throws std::runtime_error on failure.
 std::unique_ptr<GlContext> makeOffscreenGlContext(int width, int height);
 
+// Asks the GL implementation to rasterize on the thread that draws, without helper threads, for
+// processes that draw on several contexts at once (one thread each). OSMesa/llvmpipe: sets
+// LP_NUM_THREADS=0 unless the user set it; llvmpipe reads it once, when the process makes its
+// first context, so later calls change nothing.
+void preferRasterizingOnCallingThread();
+
 }  // namespace tangle::render

@@ -1,6 +1,7 @@
 // OSMesa backend of GlContext. The ONLY translation unit that includes OSMesa headers.
 #include <GL/osmesa.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ class OsmesaContext final : public GlContext {
 
 std::unique_ptr<GlContext> makeOffscreenGlContext(int width, int height) {
   return std::make_unique<OsmesaContext>(width, height);
+}
+
+void preferRasterizingOnCallingThread() {
+  // llvmpipe's default is one rasterizer thread per core per context: with one context per core
+  // already busy that only adds hand-offs between threads.
+  ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
 }
 
 }  // namespace tangle::render

@@ -14,11 +14,17 @@ namespace tangle::render {
 struct RenderQuality {
   std::string name;
   int shadowSize = 0;       // texels per side of the shadow map; 0: no shadows
-  int samples = 0;          // multisamples per pixel (MSAA) of the offscreen buffer; 0: no anti-aliasing
+  int samples = 0;          // multisamples per pixel (MSAA) of the offscreen buffer; 0: none
+  bool smoothEdges = false; // post-process anti-aliasing of the read-back image (antialias.hpp)
   bool reflection = false;  // mirror image of the scene in reflective floors (one more scene pass)
   bool skybox = true;       // the model's skybox texture behind the scene (else the clear colour)
+  // Facets of MuJoCo's built-in spheres, capsules and cylinders (vis.quality.numslices /
+  // numstacks, 28 / 16 by default); 0: the model's. Every facet is drawn once per pass.
+  int slices = 0, stacks = 0;
+  std::string x264Preset = "medium";  // video encoder speed (same CRF quality; faster = larger file)
 
   bool shadows() const { return shadowSize > 0; }
+  bool antiAliased() const { return samples > 0 || smoothEdges; }
   bool operator==(const RenderQuality&) const = default;
 };
 

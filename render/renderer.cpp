@@ -5,6 +5,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "render/antialias.hpp"
 #include "render/gl_context.hpp"
 #include "sim/error.hpp"
 
@@ -69,8 +70,10 @@ void SceneRecorder::record(const mjData* d, const CameraSpec& spec, FrameScene& 
 sim::ModelPtr OffscreenRenderer::renderModel(const mjModel* m, int width, int height,
                                              const std::optional<RenderQuality>& quality) {
   const bool small = m->vis.global.offwidth < width || m->vis.global.offheight < height;
-  const bool otherQuality = quality && (m->vis.quality.shadowsize != quality->shadowSize ||
-                                        m->vis.quality.offsamples != quality->samples);
+  const bool otherQuality =
+      quality && (m->vis.quality.shadowsize != quality->shadowSize || m->vis.quality.offsamples != quality->samples ||
+                  (quality->slices > 0 && m->vis.quality.numslices != quality->slices) ||
+                  (quality->stacks > 0 && m->vis.quality.numstacks != quality->stacks));
   if (!small && !otherQuality) return nullptr;
   sim::ModelPtr copy(mj_copyModel(nullptr, m));
   if (!copy) throw MujocoError("mj_copyModel failed");
@@ -81,6 +84,8 @@ sim::ModelPtr OffscreenRenderer::renderModel(const mjModel* m, int width, int he
     copy->vis.global.offheight = height;
     copy->vis.quality.shadowsize = quality->shadowSize;
     copy->vis.quality.offsamples = quality->samples;
+    if (quality->slices > 0) copy->vis.quality.numslices = quality->slices;
+    if (quality->stacks > 0) copy->vis.quality.numstacks = quality->stacks;
   } else {
     copy->vis.global.offwidth = std::max(copy->vis.global.offwidth, width);
     copy->vis.global.offheight = std::max(copy->vis.global.offheight, height);
@@ -195,6 +200,7 @@ Image OffscreenRenderer::draw(const std::vector<std::string>& overlayLines) {
   for (int y = 0; y < height_; ++y)
     std::memcpy(img.rgb.data() + static_cast<size_t>(y) * row,
                 scratch_.data() + static_cast<size_t>(height_ - 1 - y) * row, row);
+  if (quality_ && quality_->smoothEdges) return smoothEdges(img);
   return img;
 }
 

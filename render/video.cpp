@@ -1,6 +1,7 @@
 #include "render/video.hpp"
 
 #include <signal.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "render/gl_context.hpp"
 #include "render/png_writer.hpp"
 #include "sim/error.hpp"
 
@@ -33,6 +35,16 @@ std::string shellQuote(const std::string& s) {
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+}  // namespace
+
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+namespace {
 
 std::string lastLines(const std::string& path, int n) {
   std::ifstream f(path);
@@ -69,10 +81,12 @@ struct VideoWriter::SigpipeGuard {
   ~SigpipeGuard() { sigaction(SIGPIPE, &old, nullptr); }
 };
 
-VideoWriter::VideoWriter(std::string path, int width, int height, double fps)
+VideoWriter::VideoWriter(std::string path, int width, int height, double fps, const std::string& x264Preset)
     : path_(std::move(path)), log_(path_ + ".log"), width_(width), height_(height) {
   if (width <= 0 || height <= 0) throw InputError(path_, "size", "must be positive");
   if (!(fps > 0) || !std::isfinite(fps)) throw InputError(path_, "fps", "must be a positive number");
+  if (x264Preset.empty() || x264Preset.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos)
+    throw InputError(path_, "x264 preset", "'" + x264Preset + "' is not a libx264 preset name");
   const std::string ffmpeg = findExecutable("ffmpeg");
   if (ffmpeg.empty())
     throw InputError("ffmpeg", "", "not found on PATH: install the Debian package 'ffmpeg' to write videos");
@@ -80,7 +94,7 @@ VideoWriter::VideoWriter(std::string path, int width, int height, double fps)
   std::snprintf(rate, sizeof rate, "%.6g", fps);
   const std::string cmd = shellQuote(ffmpeg) + " -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " +
                           std::to_string(width) + "x" + std::to_string(height) + " -r " + rate +
-                          " -i - -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p"
+                          " -i - -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -preset " + x264Preset + " -pix_fmt yuv420p"
                           " -movflags +faststart " +
                           shellQuote(path_) + " 2> " + shellQuote(log_);
   sigpipe_ = std::make_unique<SigpipeGuard>();
@@ -158,7 +172,8 @@ RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   threads_ = o_.renderThreads > 0 ? o_.renderThreads : defaultRenderThreads();
   tty_ = ::isatty(STDERR_FILENO) == 1;
   if (!o_.framesDir.empty()) std::filesystem::create_directories(o_.framesDir);
-  if (!o_.videoPath.empty()) video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps);
+  if (!o_.videoPath.empty())
+    video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps, o_.quality.x264Preset);
   // Frames between frame() and the video: two per render thread (one rendering, one waiting) and
   // two for the writer, at most 64 MB of pixels (but at least one per render thread and one more).
   constexpr size_t kMaxPipelineBytes = size_t{64} << 20;
@@ -171,6 +186,9 @@ RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
 RenderSink::~RenderSink() { stopThreads(/*drain=*/false); }
 
 void RenderSink::start(const sim::FrameInfo& info) {
+  // Several contexts render side by side: each rasterizes on its own thread (before any
+  // context exists; a user's LP_NUM_THREADS wins). docs/rendering.md: "Threads".
+  if (threads_ > 1) preferRasterizingOnCallingThread();
   model_ = info.m;
   recorder_ = std::make_unique<SceneRecorder>(info.m, o_.where);
   // The render threads read only this copy, never the model the physics thread changes (welds,
@@ -236,20 +254,20 @@ void RenderSink::renderLoop(int /*thread*/) {
         job = std::move(todo_.front());
         todo_.pop_front();
       }
-      const double t0 = now();
+      const double t0 = threadCpuSeconds();
       Image img = renderer.render(job.scene, job.overlay);
+      const double t1 = threadCpuSeconds();
       if (o_.afterRender) o_.afterRender(job.index);
-      const double t1 = now();
       if (!o_.framesDir.empty()) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
         writePng((std::filesystem::path(o_.framesDir) / name).string(), img);
       }
-      const double t2 = now();
+      const double t2 = threadCpuSeconds();
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        renderSeconds_ += t1 - t0;
-        pngSeconds_ += t2 - t1;
+        renderCpuSeconds_ += t1 - t0;
+        pngCpuSeconds_ += t2 - t1;
         if (video_)
           rendered_.emplace(job.seq, std::move(img));
         else
@@ -291,14 +309,14 @@ void RenderSink::writerLoop() {
   }
 }
 
-double RenderSink::renderSeconds() const {
+double RenderSink::renderCpuSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return renderSeconds_;
+  return renderCpuSeconds_;
 }
 
-double RenderSink::pngSeconds() const {
+double RenderSink::pngCpuSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return pngSeconds_;
+  return pngCpuSeconds_;
 }
 
 double RenderSink::encodeSeconds() const {

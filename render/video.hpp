@@ -18,18 +18,23 @@
 
 namespace tangle::render {
 
+// CPU seconds the calling thread has used (CLOCK_THREAD_CPUTIME_ID).
+double threadCpuSeconds();
+
 // Full path of `name` found on $PATH (executable), or "" if none.
 std::string findExecutable(const std::string& name);
 
-// Pipes frames to `ffmpeg -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i - -c:v libx264
+// Pipes frames to `ffmpeg -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i - -c:v libx264 -preset P
 // -pix_fmt yuv420p -movflags +faststart OUT.mp4` (odd sizes are padded to even for yuv420p).
+// `x264Preset` is libx264's speed/size trade-off (ultrafast ... medium ... veryslow) at its
+// default quality (CRF 23).
 // ffmpeg's own messages go to OUT.mp4.log, which is removed when ffmpeg succeeds.
 // Throws InputError("ffmpeg", "", ...) when ffmpeg is not installed.
 // SIGPIPE is ignored while the writer is open (restored by close()), so a dying ffmpeg gives an
 // error, not a killed process.
 class VideoWriter {
  public:
-  VideoWriter(std::string path, int width, int height, double fps);
+  VideoWriter(std::string path, int width, int height, double fps, const std::string& x264Preset = "medium");
   ~VideoWriter();  // closes without throwing if close() was not called
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
@@ -98,13 +103,14 @@ class RenderSink : public sim::FrameSink {
 
   int frames() const { return frames_; }
   int renderThreads() const { return threads_; }
-  // Seconds, summed over frames. renderSeconds: render threads in the renderer (GL, overlay,
-  // read-back), pngSeconds: render threads writing PNGs, encodeSeconds: the writer thread's pipe
-  // to ffmpeg (all overlap the physics); recordSeconds: the calling thread recording scenes;
-  // waitSeconds: the calling thread blocked on a full pipeline; wallSeconds: from the first
-  // frame to the end of finish() (physics included).
-  double renderSeconds() const;  // (may be read while the threads run)
-  double pngSeconds() const;
+  // Seconds, summed over frames. CPU of the render threads: renderCpuSeconds in the renderer
+  // (GL, overlay, read-back, edge smoothing; all of the GL work when llvmpipe rasterizes on the
+  // calling thread), pngCpuSeconds writing PNGs. Wall clock: encodeSeconds, the writer thread's
+  // pipe to ffmpeg; recordSeconds, the calling thread recording scenes; waitSeconds, the calling
+  // thread blocked on a full pipeline; wallSeconds, from the first frame to the end of finish()
+  // (physics included).
+  double renderCpuSeconds() const;  // (may be read while the threads run)
+  double pngCpuSeconds() const;
   double encodeSeconds() const;
   double recordSeconds() const { return recordSeconds_; }
   double waitSeconds() const { return waitSeconds_; }
@@ -149,7 +155,7 @@ class RenderSink : public sim::FrameSink {
   int ready_ = 0;                     // render threads with their GL context made
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;
-  double renderSeconds_ = 0, pngSeconds_ = 0, encodeSeconds_ = 0;
+  double renderCpuSeconds_ = 0, pngCpuSeconds_ = 0, encodeSeconds_ = 0;
   std::vector<std::thread> renderers_;
   std::thread writer_;
 };

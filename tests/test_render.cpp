@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "render/antialias.hpp"
 #include "render/png_writer.hpp"
 #include "render/quality.hpp"
 #include "render/renderer.hpp"
@@ -286,14 +287,19 @@ TEST(renderQuality, PresetsByName) {
   const RenderQuality draft = tangle::render::renderQuality("draft");
   EXPECT_FALSE(draft.shadows());
   EXPECT_EQ(draft.samples, 0);
+  EXPECT_FALSE(draft.antiAliased());
   const RenderQuality normal = tangle::render::renderQuality("default");
   EXPECT_TRUE(normal.shadows());
-  EXPECT_GT(normal.samples, 0);
+  EXPECT_TRUE(normal.antiAliased());
   const RenderQuality high = tangle::render::renderQuality("high");
   EXPECT_EQ(high.shadowSize, 4096);
   EXPECT_EQ(high.samples, 4);
+  EXPECT_FALSE(high.smoothEdges);
   EXPECT_TRUE(high.reflection);
   EXPECT_TRUE(high.skybox);
+  EXPECT_EQ(high.slices, 0);  // the model's facets
+  EXPECT_EQ(high.stacks, 0);
+  EXPECT_EQ(high.x264Preset, "medium");
   try {
     tangle::render::renderQuality("ultra");
     FAIL() << "expected InputError";
@@ -319,11 +325,39 @@ TEST(renderQuality, PicturesShowWhatEachPresetPromises) {
     OffscreenRenderer r(l.model.get(), 320, 240, "fixture", q);
     const Effects e = effects(r.render(l.data.get(), CameraSpec::named("side")));
     EXPECT_EQ(hasShadow(e), q.shadows()) << name << ": " << e.shadow << " shadow pixels";
-    EXPECT_EQ(hasAntiAliasing(e), q.samples > 0) << name << ": " << e.blended << " blended pixels";
+    EXPECT_EQ(hasAntiAliasing(e), q.antiAliased()) << name << ": " << e.blended << " blended pixels";
     EXPECT_EQ(hasReflection(e), q.reflection) << name << ": " << e.reflection << " mirror pixels";
   }
   EXPECT_EQ(l.model->vis.quality.shadowsize, 0);  // the caller's model untouched
   EXPECT_EQ(l.model->vis.quality.offsamples, 0);
+}
+
+TEST(renderSmoothEdges, BlendsStairsLeavesFlatAreasAndStraightEdges) {
+  // A dark half-plane below a line of slope 1/3 (an aliased staircase), on white.
+  Image img{48, 32, std::vector<unsigned char>(48 * 32 * 3, 255)};
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (3 * y > x + 24) std::fill_n(&img.rgb[(static_cast<size_t>(y) * img.width + x) * 3], 3, 0);
+  const Image out = tangle::render::smoothEdges(img);
+  ASSERT_EQ(out.width, img.width);
+  ASSERT_EQ(out.height, img.height);
+  int grey = 0, changedAway = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const unsigned char v = *pixel(out, x, y);
+      grey += v > 20 && v < 235;
+      // Farther than 2 px (vertically) from the line: untouched.
+      if (std::abs(3 * y - (x + 24)) > 6) changedAway += v != *pixel(img, x, y);
+    }
+  EXPECT_GT(grey, 30);  // the stairs became a ramp of greys
+  EXPECT_EQ(changedAway, 0);
+  // Flat and vertical: nothing to smooth.
+  Image flat{16, 16, std::vector<unsigned char>(16 * 16 * 3, 90)};
+  EXPECT_EQ(tangle::render::smoothEdges(flat).rgb, flat.rgb);
+  Image bars = flat;
+  for (int y = 0; y < 16; ++y) std::fill_n(&bars.rgb[(static_cast<size_t>(y) * 16 + 8) * 3], 8 * 3, 250);
+  EXPECT_EQ(tangle::render::smoothEdges(bars).rgb, bars.rgb);
+  EXPECT_THROW(tangle::render::smoothEdges(Image{4, 4, std::vector<unsigned char>(5)}), std::invalid_argument);
 }
 
 TEST(renderScene, RecordedSceneRendersLikeTheState) {

@@ -185,6 +185,7 @@ TEST(videoWriter, WrongFrameSizeAndFfmpegFailureAreErrors) {
     w.write(gradient(32, 32, 0));
     w.close();
   }
+  EXPECT_THROW(VideoWriter((dir / "c.mp4").string(), 32, 32, 5, "fast; rm -rf x"), InputError);
   // A folder that does not exist: ffmpeg cannot open its output and exits non-zero.
   VideoWriter bad((dir / "missing" / "b.mp4").string(), 32, 32, 5);
   try {
