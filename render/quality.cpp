@@ -12,7 +12,7 @@ const std::vector<RenderQuality>& presets() {
       {"draft", /*shadowSize=*/0, /*samples=*/0, /*smoothEdges=*/false, /*reflection=*/false, /*skybox=*/true,
        /*slices=*/14, /*stacks=*/8, /*x264Preset=*/"ultrafast"},
       // Shadows and anti-aliasing kept; the floor's faint reflection (reflectance 0.05) dropped.
-      {"default", /*shadowSize=*/1024, /*samples=*/0, /*smoothEdges=*/true, /*reflection=*/false, /*skybox=*/true,
+      {"default", /*shadowSize=*/2048, /*samples=*/0, /*smoothEdges=*/true, /*reflection=*/false, /*skybox=*/true,
        /*slices=*/20, /*stacks=*/12, /*x264Preset=*/"veryfast"},
       // The look of models/scene.xml before the presets: 4096 shadow map, 4x MSAA, reflection.
       {"high", /*shadowSize=*/4096, /*samples=*/4, /*smoothEdges=*/false, /*reflection=*/true, /*skybox=*/true,
