@@ -20,8 +20,8 @@
 #include "render/quality.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
-#include "sim/executor.hpp"
-#include "sim/plan.hpp"
+#include "exec/executor.hpp"
+#include "plan/plan.hpp"
 #include "sim/world.hpp"
 
 namespace tangle::apps {

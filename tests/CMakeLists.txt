@@ -10,8 +10,8 @@ foreach(src ${TANGLE_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     TANGLE_BINARY="$<TARGET_FILE:tangle>" TANGLE_BUILD_DIR="${CMAKE_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
-    nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tangle_sim tangle_plan tangle_exec tangle_planner tangle_modelgen
+    tangle_render tangle_bench_lib nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)
   # ctest -L regression: the CI-sized success-rate and physics gates; ctest -L bench: tangle-bench.
   set(label unit)
@@ -22,3 +22,10 @@ foreach(src ${TANGLE_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endforeach()
+
+# The include graph against the CMake target graph (scripts/layers.py configures a scratch tree);
+# the link side is the layer_check_* programs of the top-level CMakeLists.txt.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layers.IncludesFollowTheTargetGraph
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/layers.py check --cmake ${CMAKE_COMMAND})
+set_tests_properties(Layers.IncludesFollowTheTargetGraph PROPERTIES LABELS unit TIMEOUT 300)
