@@ -81,8 +81,11 @@ void runSnapshot(const SnapshotOptions& o) {
   const auto size = parseSize(o.size);  // validated by CLI11 already
   if (!size) throw InputError("--size", "", "expected WxH, got '" + o.size + "'");
 
+  // Inputs first, GL last: a context and mjr_makeContext take most of a second of CPU.
+  render::requirePngWritable(o.out);
   sim::ModelPtr model = loadModelInput(o.model);  // a URDF is validated with urdfdom first
   const mjModel* m = model.get();
+  if (!o.camera.empty()) sim::requireId(m, mjOBJ_CAMERA, o.camera, o.model);
   sim::DataPtr data = sim::makeData(m);
   mjData* d = data.get();
 

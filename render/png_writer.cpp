@@ -1,8 +1,10 @@
 #include "render/png_writer.hpp"
 
 #include <png.h>
+#include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include "sim/error.hpp"
 
@@ -33,6 +35,17 @@ void writePng(const std::string& path, const Image& img) {
   const std::string message = png.message;
   png_image_free(&png);
   if (!ok) throw InputError(path, "", "cannot write PNG: " + message);
+}
+
+void requirePngWritable(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path file(path);
+  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(path, "", "cannot write PNG: it is a folder");
+  if (!fs::is_directory(folder, ec)) throw InputError(path, "", "cannot write PNG: no folder '" + folder.string() + "'");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw InputError(path, "", "cannot write PNG: folder '" + folder.string() + "' is not writable");
 }
 
 Image readPng(const std::string& path) {

@@ -39,14 +39,21 @@ struct Outcome {
   std::string out, err;
 };
 
-// Runs `tangle args...` in `cwd` with stdout/stderr captured to files; kills it after `timeout` s.
-Outcome runTangle(const std::vector<std::string>& args, const fs::path& cwd, double timeout) {
+// Runs `tangle args...` in `cwd` with stdout/stderr captured to files, the environment plus
+// `extraEnv` ("NAME=value"); kills it after `timeout` s.
+Outcome runTangle(const std::vector<std::string>& args, const fs::path& cwd, double timeout,
+                  const std::vector<std::string>& extraEnv = {}) {
   const std::string outPath = (cwd / "tangle.stdout").string(), errPath = (cwd / "tangle.stderr").string();
   std::vector<std::string> argvStore{TANGLE_BINARY};
   argvStore.insert(argvStore.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argvStore) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> envStore(extraEnv);
+  for (char** e = environ; *e; ++e) envStore.emplace_back(*e);  // the first of a name wins in getenv
+  std::vector<char*> envp;
+  for (auto& e : envStore) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const std::string dir = cwd.string();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -55,7 +62,7 @@ Outcome runTangle(const std::vector<std::string>& args, const fs::path& cwd, dou
     const int o = open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (o < 0 || e < 0 || chdir(dir.c_str()) != 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0) _exit(126);
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   Outcome r;
@@ -89,7 +96,7 @@ struct Case {
   std::vector<std::string> args;
   int code;                         // expected exit code
   std::vector<std::string> expect;  // substrings of the stderr line: the file, the field, the reason
-  double maxSeconds = 5;            // a bad input is rejected quickly
+  double timeLimit = 0;             // > 0: the row's time limit (plus start-up) the run must keep
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -135,16 +142,28 @@ class BadInput : public ::testing::TestWithParam<Case> {
   fs::path tmp_;
 };
 
+// Far above any real run of these rows (a second or two, more on a loaded machine): only a hang
+// gets there. How fast an input is rejected is not timed (wall time is the machine's load);
+// what makes it fast is checked instead: a snapshot checks its inputs before any GL work.
+constexpr double kHangSeconds = 120;
+
+// Makes every GL context unusable (MuJoCo's mjr_makeContext then fails: "OpenGL version 1.5 or
+// higher required"), so a snapshot row that gets its input error still checked the input first.
+const std::vector<std::string> kNoGl = {"MESA_GL_VERSION_OVERRIDE=1.0"};
+
 TEST_P(BadInput, OneLineAndTheRightExitCode) {
   const Case& c = GetParam();
   std::vector<std::string> args;
   for (const auto& a : c.args) args.push_back(expand(a, tmp_));
-  const Outcome r = runTangle(args, tmp_, c.maxSeconds + 10);
+  const bool snapshot = !args.empty() && args[0] == "snapshot";
+  const Outcome r = runTangle(args, tmp_, kHangSeconds, snapshot ? kNoGl : std::vector<std::string>{});
   SCOPED_TRACE("stderr: " + r.err);
   ASSERT_FALSE(r.timedOut) << "tangle hung";
   ASSERT_EQ(r.signal, 0) << "tangle died of signal " << r.signal;
   EXPECT_EQ(r.exitCode, c.code);
-  EXPECT_LE(r.seconds, c.maxSeconds);
+  if (c.timeLimit > 0) {
+    EXPECT_LE(r.seconds, c.timeLimit) << "the time limit was not honoured";
+  }
 
   ASSERT_FALSE(r.err.empty()) << "nothing on stderr";
   EXPECT_EQ(r.err.back(), '\n');
@@ -321,6 +340,21 @@ std::vector<Case> allCases() {
   v.push_back({"UnsolvableCagedTakeOut", {"ring", "@F/scen_takeout_caged.yaml", "--out", "@T/out"}, 1,
                {"scen_takeout_caged.yaml", "no ring path"}, 2 * 1.1 + 1});
   return v;
+}
+
+// kNoGl really breaks rendering: without this the snapshot rows could not fail for GL work done
+// before the inputs are checked.
+TEST(BadInputSnapshot, NoGlEnvironmentMakesRenderingFail) {
+  std::string tmpl = (fs::temp_directory_path() / "tangle_bad_input_XXXXXX").string();
+  ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
+  const fs::path tmp = tmpl;
+  const Outcome r = runTangle({"snapshot", (kSource / "tests/fixtures/render_colors.xml").string(),
+                               (tmp / "out.png").string(), "--size", "64x48"}, tmp, kHangSeconds, kNoGl);
+  EXPECT_NE(r.exitCode, 0) << "rendered although GL was made unusable";
+  EXPECT_NE(r.err.find("OpenGL"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out.png"));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
 }
 
 INSTANTIATE_TEST_SUITE_P(Tangle, BadInput, ::testing::ValuesIn(allCases()),
