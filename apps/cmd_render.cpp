@@ -1,13 +1,18 @@
 // `tangle render DIR [--size WxH] [--fps N] [--camera NAME] [--quality draft|default|high]
-// [--render-threads N]`: re-run a solved plan through the physics (DIR/plan.json on DIR/scene.xml)
-// and film it: DIR/frames/frame_NNNNN.png, DIR/video.mp4 and the verdict DIR/execution.json. The video is written either way; exit 1
-// when the verdict fails (a failed run is worth watching, but it is still a failure).
+// [--render-threads N] [--shadow-size N] [--samples N] [--reflection on|off] [--smooth-edges on|off]`:
+// re-run a solved plan through the physics (DIR/plan.json on DIR/scene.xml) and film it:
+// DIR/frames/frame_NNNNN.png, DIR/video.mp4, the verdict DIR/execution.json and the frame rate
+// and CPU per stage DIR/render.json. The video is written either way; exit 1 when the verdict
+// fails (a failed run is worth watching, but it is still a failure).
+// `--frame K --out PNG`: only frame K (the same picture as frame_K.png of a whole render), nothing
+// else written.
 // `tangle execute DIR`: the same physics without rendering; writes DIR/execution.json and exits
 // 1 when the verdict fails.
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -17,6 +22,7 @@
 
 #include "apps/commands.hpp"
 #include "planner/scenario.hpp"
+#include "render/png_writer.hpp"
 #include "render/quality.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
@@ -35,6 +41,58 @@ struct RenderArgs {
   std::string camera;
   std::string quality = "default";
   int renderThreads = 0;
+  // Knobs of the preset overridden (docs/rendering.md's sweep).
+  std::optional<int> shadowSize, samples;
+  std::optional<bool> reflection, smoothEdges;
+  std::optional<int> frame;  // only this frame, to `out`
+  std::string out;
+};
+
+// The preset with the knobs the command line overrides; its name says which.
+render::RenderQuality chooseQuality(const RenderArgs& a) {
+  render::RenderQuality q = render::renderQuality(a.quality, "--quality");
+  auto note = [&q](const std::string& knob, const std::string& value) { q.name += "+" + knob + "=" + value; };
+  if (a.shadowSize) {
+    q.shadowSize = *a.shadowSize;
+    note("shadow-size", std::to_string(q.shadowSize));
+  }
+  if (a.samples) {
+    q.samples = *a.samples;
+    note("samples", std::to_string(q.samples));
+  }
+  if (a.reflection) {
+    q.reflection = *a.reflection;
+    note("reflection", q.reflection ? "on" : "off");
+  }
+  if (a.smoothEdges) {
+    q.smoothEdges = *a.smoothEdges;
+    note("smooth-edges", q.smoothEdges ? "on" : "off");
+  }
+  return q;
+}
+
+// Films nothing but frame `index`, on the physics thread, with the renderer a whole render uses.
+class OneFrameSink : public sim::FrameSink {
+ public:
+  OneFrameSink(int index, const render::RenderSinkOptions& options) : index_(index), o_(options) {}
+
+  void frame(const sim::FrameInfo& info) override {
+    frames_ = info.frameCount;
+    if (info.frameIndex != index_) return;
+    render::OffscreenRenderer renderer(info.m, o_.width, o_.height, o_.where, o_.quality);
+    std::vector<std::string> overlay;
+    if (o_.height >= render::kMinOverlayHeight) overlay = render::overlayLines(info);
+    image_ = renderer.render(info.d, o_.camera, overlay);
+  }
+
+  int frames() const { return frames_; }
+  const std::optional<render::Image>& image() const { return image_; }
+
+ private:
+  int index_;
+  render::RenderSinkOptions o_;
+  int frames_ = 0;
+  std::optional<render::Image> image_;
 };
 
 std::optional<std::pair<int, int>> parseSize(const std::string& s) {
@@ -113,7 +171,10 @@ double cpuSeconds(int who) {
 int runRender(const RenderArgs& a) {
   const auto size = parseSize(a.size);
   if (!size) throw InputError("--size", "", "expected WxH with 16..8192 each, got '" + a.size + "'");
-  const render::RenderQuality quality = render::renderQuality(a.quality, "--quality");
+  const render::RenderQuality quality = chooseQuality(a);
+  if (a.frame && a.out.empty()) throw InputError("--frame", "", "needs --out PNG");
+  if (!a.frame && !a.out.empty()) throw InputError("--out", "", "only with --frame K");
+  if (a.frame) render::requirePngWritable(a.out);
   const Loaded l = loadRun(a.dir);
 
   render::RenderSinkOptions ro;
@@ -145,6 +206,19 @@ int runRender(const RenderArgs& a) {
     if (mj_name2id(m.get(), mjOBJ_CAMERA, "card_close") >= 0) camera = "card_close";
   }
   ro.camera.cameraName = camera;
+  if (a.frame) {
+    sim::ExecOptions eo;
+    eo.frameRate = a.fps;
+    OneFrameSink one(*a.frame, ro);
+    sim::execute(l.plan, l.scene, eo, &one);
+    if (!one.image())
+      throw InputError("--frame", "", "the run has " + std::to_string(one.frames()) + " frames (0.." +
+                                          std::to_string(one.frames() - 1) + "), got " + std::to_string(*a.frame));
+    render::writePng(a.out, *one.image());
+    std::printf("wrote %s (frame %d of %d, %dx%d, quality %s)\n", a.out.c_str(), *a.frame, one.frames(), ro.width,
+                ro.height, quality.name.c_str());
+    return 0;
+  }
   const fs::path frames = fs::path(a.dir) / "frames";
   clearFrames(frames);
   ro.framesDir = frames.string();
@@ -167,15 +241,56 @@ int runRender(const RenderArgs& a) {
   // the video writer, GL helper threads, start-up) and ffmpeg.
   const int n = std::max(1, sink.frames());
   const double renderCpu = sink.renderCpuSeconds() + sink.pngCpuSeconds();
+  const double fpsWall = sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0;
   std::printf("%d frames %dx%d at %g fps, quality %s, %d render threads -> %s, %s/frame_*.png in %.1f s, "
               "%.1f frames/s; CPU per frame %.1f ms: physics thread %.1f, render threads %.1f (GL %.1f, PNG %.1f), "
               "other %.1f, ffmpeg %.1f; physics thread waited %.1f ms per frame\n",
               sink.frames(), ro.width, ro.height, a.fps, quality.name.c_str(), sink.renderThreads(),
-              ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(),
-              sink.wallSeconds() > 0 ? sink.frames() / sink.wallSeconds() : 0.0, 1e3 * (cpu + ffmpegCpu) / n,
+              ro.videoPath.c_str(), ro.framesDir.c_str(), sink.wallSeconds(), fpsWall, 1e3 * (cpu + ffmpegCpu) / n,
               1e3 * physicsCpu / n, 1e3 * renderCpu / n, 1e3 * sink.renderCpuSeconds() / n,
               1e3 * sink.pngCpuSeconds() / n, 1e3 * (cpu - physicsCpu - renderCpu) / n, 1e3 * ffmpegCpu / n,
               1e3 * sink.waitSeconds() / n);
+  // Per stage, CPU ms per frame of the thread that does it. The render threads' GL stages hold
+  // all of llvmpipe's rasterization only with LP_NUM_THREADS=0 (set when there are several
+  // render threads); with one, its rasterizer threads land in "other".
+  const render::RenderStageTimes st = sink.stageTimes();
+  const double ms = 1e3 / n;
+  std::printf("stages, CPU ms per frame: mjv_updateScene %.2f, scene upload %.2f, mjr_render %.1f, overlay %.1f, "
+              "readPixels %.1f, smoothing %.1f, PNG %.1f, encode (ffmpeg) %.1f\n",
+              ms * sink.recordSeconds(), ms * st.upload, ms * st.draw, ms * st.overlay, ms * st.readPixels,
+              ms * st.smoothing, ms * sink.pngCpuSeconds(), ms * ffmpegCpu);
+  nlohmann::json stats = {
+      {"frames", sink.frames()},
+      {"width", ro.width},
+      {"height", ro.height},
+      {"fps", a.fps},
+      {"quality",
+       {{"name", quality.name},
+        {"shadow_size", quality.shadowSize},
+        {"samples", quality.samples},
+        {"smooth_edges", quality.smoothEdges},
+        {"reflection", quality.reflection},
+        {"x264_preset", quality.x264Preset}}},
+      {"render_threads", sink.renderThreads()},
+      {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""},
+      {"wall_seconds", sink.wallSeconds()},
+      {"frames_per_second", fpsWall},
+      {"cpu_ms_per_frame",
+       {{"total", ms * (cpu + ffmpegCpu)},
+        {"process", ms * cpu},
+        {"physics_thread", ms * physicsCpu},
+        {"mjv_update_scene", ms * sink.recordSeconds()},
+        {"scene_upload", ms * st.upload},
+        {"mjr_render", ms * st.draw},
+        {"overlay", ms * st.overlay},
+        {"read_pixels", ms * st.readPixels},
+        {"smoothing", ms * st.smoothing},
+        {"png", ms * sink.pngCpuSeconds()},
+        {"other_threads", ms * (cpu - physicsCpu - renderCpu)},
+        {"ffmpeg", ms * ffmpegCpu}}},
+      {"physics_wait_ms_per_frame", ms * sink.waitSeconds()},
+  };
+  writeJson((fs::path(a.dir) / "render.json").string(), stats);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
 }
 
@@ -206,6 +321,14 @@ void addRenderCommands(CLI::App& app) {
                          std::to_string(render::kMaxRenderThreads) + ")")
       ->capture_default_str()
       ->check(CLI::Range(0, render::kMaxRenderThreads));
+  render->add_option("--shadow-size", a->shadowSize, "override the preset: shadow-map texels per side (0: no shadows)")
+      ->check(CLI::Range(0, 8192));
+  render->add_option("--samples", a->samples, "override the preset: multisamples per pixel (0: none)")
+      ->check(CLI::Range(0, 16));
+  render->add_option("--reflection", a->reflection, "override the preset: mirror image in reflective floors (on|off)");
+  render->add_option("--smooth-edges", a->smoothEdges, "override the preset: CPU edge smoothing (on|off)");
+  render->add_option("--frame", a->frame, "render only this frame (0-based) to --out")->check(CLI::NonNegativeNumber);
+  render->add_option("--out", a->out, "PNG for --frame");
   render->callback([a] {
     const int rc = runRender(*a);
     if (rc) throw CLI::RuntimeError(rc);

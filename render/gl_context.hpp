@@ -22,6 +22,9 @@ class GlContext {
 
   // Makes this context current on the calling thread (cheap if it already is).
   virtual void makeCurrent() = 0;
+  // Waits until every GL command issued on this context is done (glFinish): a stage timer
+  // around draw calls then measures the drawing, not just the queueing.
+  virtual void finish() = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;
 

@@ -43,6 +43,8 @@ class OsmesaContext final : public GlContext {
       throw std::runtime_error("OSMesa: OSMesaMakeCurrent failed");
   }
 
+  void finish() override { glFinish(); }
+
   int width() const override { return width_; }
   int height() const override { return height_; }
 

@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <time.h>
+
 #include "render/antialias.hpp"
 #include "render/gl_context.hpp"
 #include "sim/error.hpp"
@@ -15,6 +17,22 @@ namespace {
 constexpr int kMaxGeom = 10000;  // big scenes: PR2 + ring capsules + card boxes, with room
 
 }  // namespace
+
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+RenderStageTimes& RenderStageTimes::operator+=(const RenderStageTimes& o) {
+  upload += o.upload;
+  draw += o.draw;
+  overlay += o.overlay;
+  readPixels += o.readPixels;
+  smoothing += o.smoothing;
+  frames += o.frames;
+  return *this;
+}
 
 SceneRecorder::SceneRecorder(const mjModel* m, std::string where) : m_(m), where_(std::move(where)) {
   if (!m) throw std::invalid_argument("SceneRecorder: null model");
@@ -163,6 +181,9 @@ Image OffscreenRenderer::render(const FrameScene& frame, const std::vector<std::
   for (int i = 0; i < scene_.nskin; ++i) skinFloats += 3 * static_cast<size_t>(scene_.skinvertnum[i]);
   if (frame.skinvert.size() != skinFloats || frame.skinnormal.size() != skinFloats)
     throw std::invalid_argument("OffscreenRenderer::render: the scene's skins are not this model's");
+  last_ = RenderStageTimes{};
+  last_.frames = 1;
+  const double t0 = threadCpuSeconds();
   std::copy(frame.geoms.begin(), frame.geoms.end(), scene_.geoms);
   scene_.ngeom = static_cast<int>(frame.geoms.size());
   scene_.nlight = frame.nlight;
@@ -170,7 +191,10 @@ Image OffscreenRenderer::render(const FrameScene& frame, const std::vector<std::
   std::copy(frame.camera.begin(), frame.camera.end(), scene_.camera);
   std::copy(frame.skinvert.begin(), frame.skinvert.end(), scene_.skinvert);
   std::copy(frame.skinnormal.begin(), frame.skinnormal.end(), scene_.skinnormal);
-  return draw(overlayLines);
+  last_.upload = threadCpuSeconds() - t0;
+  Image img = draw(overlayLines);
+  total_ += last_;
+  return img;
 }
 
 Image OffscreenRenderer::draw(const std::vector<std::string>& overlayLines) {
@@ -178,7 +202,15 @@ Image OffscreenRenderer::draw(const std::vector<std::string>& overlayLines) {
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
 
   const mjrRect viewport{0, 0, width_, height_};
+  double t = threadCpuSeconds();
+  auto lap = [&t](double& stage) {
+    const double t1 = threadCpuSeconds();
+    stage += t1 - t;
+    t = t1;
+  };
   mjr_render(viewport, &scene_, &con_);
+  gl_->finish();
+  lap(last_.draw);
 
   if (!overlayLines.empty()) {
     std::string text;
@@ -187,7 +219,9 @@ Image OffscreenRenderer::draw(const std::vector<std::string>& overlayLines) {
       text += overlayLines[i];
     }
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, text.c_str(), nullptr, &con_);
+    gl_->finish();
   }
+  lap(last_.overlay);
 
   mjr_readPixels(scratch_.data(), nullptr, viewport, &con_);
 
@@ -200,7 +234,11 @@ Image OffscreenRenderer::draw(const std::vector<std::string>& overlayLines) {
   for (int y = 0; y < height_; ++y)
     std::memcpy(img.rgb.data() + static_cast<size_t>(y) * row,
                 scratch_.data() + static_cast<size_t>(height_ - 1 - y) * row, row);
-  if (quality_ && quality_->smoothEdges) return smoothEdges(img);
+  lap(last_.readPixels);
+  if (quality_ && quality_->smoothEdges) {
+    img = smoothEdges(img);
+    lap(last_.smoothing);
+  }
   return img;
 }
 

@@ -24,6 +24,25 @@ namespace tangle::render {
 
 class GlContext;
 
+// CPU seconds the calling thread has used (CLOCK_THREAD_CPUTIME_ID).
+double threadCpuSeconds();
+
+// CPU seconds of the calling thread in each stage of OffscreenRenderer::render, summed over
+// frames. When llvmpipe rasterizes on the drawing thread (LP_NUM_THREADS=0, which several
+// render threads ask for) `draw` holds all of the GL work; otherwise its rasterizer threads'
+// share is not in it.
+struct RenderStageTimes {
+  double upload = 0;      // the recorded scene copied into the renderer's mjvScene
+  double draw = 0;        // mjr_render, then glFinish
+  double overlay = 0;     // mjr_overlay (text), then glFinish
+  double readPixels = 0;  // mjr_readPixels (MSAA resolve + read back) and the row flip
+  double smoothing = 0;   // smoothEdges on the CPU (quality.smoothEdges)
+  int frames = 0;
+
+  double total() const { return upload + draw + overlay + readPixels + smoothing; }
+  RenderStageTimes& operator+=(const RenderStageTimes& o);
+};
+
 // 8-bit RGB image, rows top-to-bottom, row stride 3 * width.
 struct Image {
   int width = 0;
@@ -120,6 +139,10 @@ class OffscreenRenderer {
   // The model whose sizes and quality a renderer of `width` x `height` at `quality` needs: `m`
   // itself (nullptr returned) when it already fits, else a copy with offwidth/offheight and
   // vis.quality set. Renderers on several threads can share one such copy (read-only).
+  // Stage times of the last render() and of all of them.
+  const RenderStageTimes& lastTimes() const { return last_; }
+  const RenderStageTimes& totalTimes() const { return total_; }
+
   static sim::ModelPtr renderModel(const mjModel* m, int width, int height,
                                    const std::optional<RenderQuality>& quality);
 
@@ -137,6 +160,7 @@ class OffscreenRenderer {
   mjvScene scene_;
   mjrContext con_;
   std::vector<unsigned char> scratch_;  // bottom-up pixels from mjr_readPixels
+  RenderStageTimes last_, total_;
 };
 
 }  // namespace tangle::render

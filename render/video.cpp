@@ -21,8 +21,6 @@
 namespace tangle::render {
 namespace {
 
-constexpr int kMinOverlayHeight = 240;
-
 std::string shellQuote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
@@ -37,12 +35,6 @@ double now() {
 }
 
 }  // namespace
-
-double threadCpuSeconds() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 namespace {
 
@@ -267,6 +259,7 @@ void RenderSink::renderLoop(int /*thread*/) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         renderCpuSeconds_ += t1 - t0;
+        stages_ += renderer.lastTimes();
         pngCpuSeconds_ += t2 - t1;
         if (video_)
           rendered_.emplace(job.seq, std::move(img));
@@ -314,6 +307,11 @@ double RenderSink::renderCpuSeconds() const {
   return renderCpuSeconds_;
 }
 
+RenderStageTimes RenderSink::stageTimes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stages_;
+}
+
 double RenderSink::pngCpuSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return pngCpuSeconds_;
@@ -331,16 +329,16 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   } else if (info.m != model_) {
     throw std::logic_error("RenderSink: frames of two different models");
   }
-  const double t0 = now();
-  if (firstFrame_ < 0) firstFrame_ = t0;
+  if (firstFrame_ < 0) firstFrame_ = now();
+  const double c0 = threadCpuSeconds();
   Job job;
   job.index = info.frameIndex;
   recorder_->record(info.d, o_.camera, job.scene);
   // The renderer's overlay font is fixed (150 % scale, ~25 px a line): below 240 px of height
   // four lines would cover the picture, so small previews go without.
   if (o_.height >= kMinOverlayHeight) job.overlay = overlayLines(info);
+  recordSeconds_ += threadCpuSeconds() - c0;
   const double t1 = now();
-  recordSeconds_ += t1 - t0;
   {
     std::unique_lock<std::mutex> lock(mutex_);
     wake_.wait(lock, [this] { return nextSeq_ - nextWrite_ < maxInFlight_ || error_; });

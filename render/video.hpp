@@ -18,9 +18,6 @@
 
 namespace tangle::render {
 
-// CPU seconds the calling thread has used (CLOCK_THREAD_CPUTIME_ID).
-double threadCpuSeconds();
-
 // Full path of `name` found on $PATH (executable), or "" if none.
 std::string findExecutable(const std::string& name);
 
@@ -78,6 +75,10 @@ struct RenderSinkOptions {
 constexpr int kMaxRenderThreads = 4;
 int defaultRenderThreads();
 
+// Frames below this height go without the overlay (the renderer's font is fixed, 150 % scale,
+// ~25 px a line: four lines would cover the picture).
+constexpr int kMinOverlayHeight = 240;
+
 // Overlay text for one frame: problem, time, phase (and holder), grasp count.
 std::vector<std::string> overlayLines(const sim::FrameInfo& info);
 
@@ -106,10 +107,12 @@ class RenderSink : public sim::FrameSink {
   // Seconds, summed over frames. CPU of the render threads: renderCpuSeconds in the renderer
   // (GL, overlay, read-back, edge smoothing; all of the GL work when llvmpipe rasterizes on the
   // calling thread), pngCpuSeconds writing PNGs. Wall clock: encodeSeconds, the writer thread's
-  // pipe to ffmpeg; recordSeconds, the calling thread recording scenes; waitSeconds, the calling
+  // pipe to ffmpeg; recordSeconds (CPU), the calling thread recording scenes (mjv_updateScene and
+  // the copy into a FrameScene); stageTimes, the renderers' stages; waitSeconds, the calling
   // thread blocked on a full pipeline; wallSeconds, from the first frame to the end of finish()
   // (physics included).
   double renderCpuSeconds() const;  // (may be read while the threads run)
+  RenderStageTimes stageTimes() const;
   double pngCpuSeconds() const;
   double encodeSeconds() const;
   double recordSeconds() const { return recordSeconds_; }
@@ -156,6 +159,7 @@ class RenderSink : public sim::FrameSink {
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;
   double renderCpuSeconds_ = 0, pngCpuSeconds_ = 0, encodeSeconds_ = 0;
+  RenderStageTimes stages_;
   std::vector<std::thread> renderers_;
   std::thread writer_;
 };

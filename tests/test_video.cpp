@@ -22,9 +22,11 @@
 #include "sim/error.hpp"
 #include "plan/plan.hpp"
 #include "sim/world.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using tangle::InputError;
+using testutil::slurp;
 using tangle::render::Image;
 using tangle::render::VideoWriter;
 
@@ -396,6 +398,66 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   // Not a terminal here: plain progress lines, not a bar.
   EXPECT_NE(out.find("render: "), std::string::npos) << out;
   EXPECT_EQ(out.find('\r'), std::string::npos);
+}
+
+// The same plan gives the same frames and the same video whatever the number of render threads
+// (frames rendered on other GL contexts, finished out of turn, reassembled in order), and
+// `--frame K --out` gives frame K's picture.
+TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
+  const fs::path base = tempDir("threads");
+  {
+    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
+    char err[512] = "";
+    ASSERT_TRUE(mj_saveLastXML((base / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
+  }
+  tangle::plan::writePlan((base / "plan.json").string(), shortPlan());
+  const int w = 160, h = 120, expected = 21;
+  std::vector<std::vector<std::string>> pngs;  // per thread count, the PNG bytes of each frame
+  std::vector<std::vector<Image>> videos;
+  for (int threads : {1, 2, 3}) {
+    const fs::path dir = base / ("t" + std::to_string(threads));
+    fs::create_directories(dir);
+    fs::copy_file(base / "scene.xml", dir / "scene.xml");
+    fs::copy_file(base / "plan.json", dir / "plan.json");
+    int rc = -1;
+    const std::string out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --size 160x120 --fps 10" +
+                                        " --render-threads " + std::to_string(threads) + " 2>&1",
+                                    &rc);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find(std::to_string(threads) + " render threads"), std::string::npos) << out;
+    std::vector<std::string> frames;
+    for (int k = 0; k < expected; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", k);
+      frames.push_back(slurp(dir / "frames" / name));
+      ASSERT_FALSE(frames.back().empty()) << name;
+    }
+    pngs.push_back(frames);
+    videos.push_back(decodeVideo(dir / "video.mp4", w, h));
+    ASSERT_EQ(static_cast<int>(videos.back().size()), expected);
+  }
+  // The frames differ from each other (the arm moves), so a shuffled order could not pass.
+  EXPECT_NE(pngs[0][0], pngs[0][15]);
+  for (size_t t = 1; t < pngs.size(); ++t) {
+    for (int k = 0; k < expected; ++k) {
+      EXPECT_EQ(pngs[t][k], pngs[0][k]) << "frame " << k << " with " << t + 1 << " render threads";
+      EXPECT_EQ(videos[t][k].rgb, videos[0][k].rgb) << "video frame " << k << " with " << t + 1 << " render threads";
+    }
+  }
+  int rc = -1;
+  const fs::path one = base / "frame15.png";
+  const std::string out = capture(quote(TANGLE_BINARY) + " render " + quote((base / "t2").string()) +
+                                      " --size 160x120 --fps 10 --frame 15 --out " + quote(one.string()) + " 2>&1",
+                                  &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(tangle::render::readPng(one.string()).rgb,
+            tangle::render::readPng((base / "t1" / "frames" / "frame_00015.png").string()).rgb);
+  const std::string beyond = capture(quote(TANGLE_BINARY) + " render " + quote((base / "t2").string()) +
+                                         " --size 160x120 --fps 10 --frame 21 --out " + quote(one.string()) + " 2>&1",
+                                     &rc);
+  EXPECT_EQ(rc, 2) << beyond;
+  EXPECT_NE(beyond.find("--frame"), std::string::npos) << beyond;
+  EXPECT_NE(beyond.find("21 frames"), std::string::npos) << beyond;
 }
 
 TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
