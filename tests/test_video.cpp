@@ -132,6 +132,13 @@ tangle::plan::Plan shortPlan() {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// DIR/scene.xml for shortPlan(): the scene model as one file.
+void writeScene(const fs::path& dir) {
+  tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
+  char err[512] = "";
+  ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
+}
+
 // Every frame of a video decoded to RGB (ffmpeg), w x h each.
 std::vector<Image> decodeVideo(const fs::path& video, int w, int h) {
   const std::string raw = capture("ffmpeg -v error -i '" + video.string() + "' -f rawvideo -pix_fmt rgb24 -");
@@ -353,11 +360,7 @@ TEST(renderSink, RenderThreadErrorsReachTheCaller) {
 
 TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   const fs::path dir = tempDir("run");
-  {
-    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
-    char err[512] = "";
-    ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
-  }
+  ASSERT_NO_FATAL_FAILURE(writeScene(dir));
   const tangle::plan::Plan plan = shortPlan();
   tangle::plan::writePlan((dir / "plan.json").string(), plan);
   // A stale frame from an earlier, longer render must not survive.
@@ -405,11 +408,7 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
 // `--frame K --out` gives frame K's picture.
 TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
   const fs::path base = tempDir("threads");
-  {
-    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
-    char err[512] = "";
-    ASSERT_TRUE(mj_saveLastXML((base / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
-  }
+  ASSERT_NO_FATAL_FAILURE(writeScene(base));
   tangle::plan::writePlan((base / "plan.json").string(), shortPlan());
   const int w = 160, h = 120, expected = 21;
   std::vector<std::vector<std::string>> pngs;  // per thread count, the PNG bytes of each frame
@@ -462,11 +461,7 @@ TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
 
 TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
   const fs::path dir = tempDir("badargs");
-  {
-    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
-    char err[512] = "";
-    ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
-  }
+  ASSERT_NO_FATAL_FAILURE(writeScene(dir));
   tangle::plan::writePlan((dir / "plan.json").string(), shortPlan());
   int rc = -1;
   std::string out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) +
