@@ -24,8 +24,14 @@ ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* 
   const int home = sim::requireId(model_.get(), mjOBJ_KEY, "home", s.sceneModel);
   home_.assign(model_->key_qpos + home * model_->nq, model_->key_qpos + (home + 1) * model_->nq);
 
-  follow_ = std::make_unique<sim::CollisionChecker>(model_.get(), sim::CheckerOptions{0.0, kFollowClearance});
-  transit_ = std::make_unique<sim::CollisionChecker>(model_.get(), sim::CheckerOptions{0.0, kTransitClearance});
+  // The checkers copy the model they are given: hand them one without constraint rows. The
+  // scene's njmax (1000, for physics) gives every mjData an 8 MB efc_AR that kinematics and
+  // collision never touch, and making one cost ~55 ms of CPU (zeroing, page faults); a CenterHook
+  // solve makes nine (checker pools, the search's scratch data).
+  const sim::ModelPtr checkModel = sim::copyModel(model_.get());
+  checkModel->njmax = kCheckerNjmax;
+  follow_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{0.0, kFollowClearance});
+  transit_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{0.0, kTransitClearance});
   const std::vector<int> ring{puzzle_.ringBody};
   for (int h = 0; h < 4; ++h) {
     sim::ContactAllowance a(model_.get());

@@ -20,6 +20,9 @@ namespace tangle::planner {
 // 2.5 mm between two checks, so the motion between them cannot touch.
 inline constexpr double kFollowClearance = 0.0005;
 inline constexpr double kTransitClearance = 0.003;
+// Constraint rows of the checkers' models: none are made (no mj_makeConstraint), and njmax sizes
+// several arrays of every mjData, efc_AR quadratically.
+inline constexpr int kCheckerNjmax = 1;
 
 class ManipWorld {
  public:
