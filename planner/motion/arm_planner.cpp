@@ -250,24 +250,50 @@ std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Arm side, std::vector
   std::vector<ArmQ> out{w.robot().getArm(state, side)};
   IkOptions o;
   o.maxIterations = 30;
-  for (int i = 1; i * kStep <= maxDist + 1e-12; ++i) {
+  // Tool step i by IK, seeded from the last state; its joint-space substeps appended to `out`.
+  auto extend = [&](int i) {
     sim::Pose target = from;
     target.p = from.p + from.q * (dir * (i * kStep));
     mju_copy(d->qpos, state.data(), m->nq);
-    if (!solveIk(d, arm, target, o).converged) return {};
+    if (!solveIk(d, arm, target, o).converged) return false;
     ArmQ q{};
     for (int k = 0; k < 7; ++k) q[k] = d->qpos[arm.qposAdr[k]];
-    if (maxStep(q, out.back()) > plan::kMaxJointStep) return {};
+    if (maxStep(q, out.back()) > plan::kMaxJointStep) return false;
     // Joint-space substeps when the arm sweeps more than the fine step for this tool step.
     const ArmQ prev = out.back();
     const int n = motionSteps(prev, q, kFineSweepStep);
-    for (int k = 1; k <= n; ++k) {
-      const ArmQ qk = lerp(prev, q, static_cast<double>(k) / n);
-      w.robot().setArm(state, side, qk);
-      if (!w.checkTransit(state, side, touchRing, true).valid) return {};
-      out.push_back(qk);
-    }
-    if (i * kStep >= minDist - 1e-12 && w.checkTransit(state, side, touchRing, false).valid) return out;
+    for (int k = 1; k <= n; ++k) out.push_back(lerp(prev, q, static_cast<double>(k) / n));
+    w.robot().setArm(state, side, out.back());
+    return true;
+  };
+  auto fineValid = [&](size_t j) {
+    std::vector<double> s = state;
+    w.robot().setArm(s, side, out[j]);
+    return w.checkTransit(s, side, touchRing, true).valid;
+  };
+  // The first minDist has no way out before its end, so it is found whole by IK and then checked
+  // coarse to fine (its end, then halving the gaps): a blocked line, the usual case for a
+  // rejected grasp candidate, is found after a few checks instead of up to its end. The states
+  // and the answer are those of checking them in order.
+  int i = 1;
+  for (;; ++i) {
+    if (i * kStep > maxDist + 1e-12 || !extend(i)) return {};
+    if (i * kStep >= minDist - 1e-12) break;
+  }
+  const size_t last = out.size() - 1;
+  bool ok = fineValid(last);
+  for (size_t stride = std::bit_ceil(last) / 2; ok && stride >= 1; stride /= 2)
+    for (size_t j = stride; j < last && ok; j += 2 * stride) ok = fineValid(j);
+  if (!ok) return {};
+  if (w.checkTransit(state, side, touchRing, false).valid) return out;
+  ++i;
+  // Beyond minDist: on until a state is clear by the transit clearance, each step checked in turn.
+  for (; i * kStep <= maxDist + 1e-12; ++i) {
+    const size_t before = out.size();
+    if (!extend(i)) return {};
+    for (size_t j = before; j < out.size(); ++j)
+      if (!fineValid(j)) return {};
+    if (w.checkTransit(state, side, touchRing, false).valid) return out;
   }
   return {};
 }
