@@ -1,4 +1,4 @@
-// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] --out DIR
+// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] [--threads N] --out DIR
 //  [--execute [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]... [--no-replan]
 //   [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
@@ -28,6 +28,7 @@ struct SolveArgs {
   std::string scenario, out, strategy = "lazy";
   std::uint64_t seed = 1;
   double timeLimit = -1;
+  int threads = planner::tuning::kWorkers;
   bool execute = false, noReplan = false, render = false;
   std::string size = "640x480";
   std::vector<std::string> disturb;
@@ -93,6 +94,7 @@ int run(const SolveArgs& a) {
   // before any planner exists, so the same --seed gives the same plan.
   ompl::RNG::setSeed(a.seed);
   o.timeLimit = a.timeLimit;
+  o.threads = a.threads;
   o.savedSceneXml = a.out + "/scene.xml";
   const planner::SolveResult r = planner::solveTwoLevel(s, o);
   plan::writeReport(a.out + "/report.json", r.report);
@@ -120,6 +122,8 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--time-limit", a->timeLimit, "seconds for the whole solve (default: the scenario's)")
       ->check(CLI::Validator([](std::string& v) { return std::stod(v) > 0 ? "" : "must be a positive number of seconds"; },
                              "SECONDS"));
+  cmd->add_option("--threads", a->threads, "level 2's threads (default 2; the plan does not depend on it)")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--execute", a->execute, "play the plan in physics; writes DIR/execution.json, exit 1 if it fails");
   cmd->add_option("--disturb", a->disturb,

@@ -13,7 +13,8 @@ json timesToJson(const SolveTimes& t) {
           {"grasp_search", t.graspSearch},
           {"arm_planning", t.armPlanning},
           {"simplification", t.simplification},
-          {"setup", t.setup}};
+          {"setup", t.setup},
+          {"recheck", t.recheck}};
 }
 
 SolveTimes parseTimes(const json& t, const std::string& where, const std::string& field) {
@@ -21,8 +22,10 @@ SolveTimes parseTimes(const json& t, const std::string& where, const std::string
     const std::string at = field + "." + key;
     return json_io::number(json_io::member(t, key, where, at), where, at);
   };
-  return {seconds("total"),        seconds("ring_planning"),  seconds("grasp_search"),
-          seconds("arm_planning"), seconds("simplification"), seconds("setup")};
+  SolveTimes r{seconds("total"),        seconds("ring_planning"),  seconds("grasp_search"),
+               seconds("arm_planning"), seconds("simplification"), seconds("setup")};
+  if (t.is_object() && t.contains("recheck")) r.recheck = seconds("recheck");  // optional: older reports lack it
+  return r;
 }
 
 json reportToJson(const SolveReport& r) {

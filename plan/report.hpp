@@ -11,8 +11,11 @@
 namespace tangle::plan {
 
 // Seconds of the solve's own clock; `setup` (loading models and roadmap) is part of `total`.
+// `recheck` is not: after the solve, every sample of the plan checked once more with the
+// collision checker (samples x check cost), so total / recheck compares machines (0: not measured).
 struct SolveTimes {
   double total = 0, ringPlanning = 0, graspSearch = 0, armPlanning = 0, simplification = 0, setup = 0;
+  double recheck = 0;
 };
 
 struct SolveReport {

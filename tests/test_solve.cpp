@@ -113,3 +113,31 @@ TEST(Solve, TimeLimitStopsLevelTwo) {
   EXPECT_LT(wall, 1.1 + 3.0);
   fs::remove_all(out);
 }
+
+// The plan is a function of the seed alone: one thread instead of two (the retreat planned
+// after the approach instead of beside it, every candidate on one thread), or two threads on
+// one core (other interleavings), must give the same plan.json byte for byte.
+TEST(Solve, PlanDoesNotDependOnThreadsOrTiming) {
+  const fs::path two = tmpDir("thr2"), one = tmpDir("thr1"), core = tmpDir("core1");
+  ASSERT_EQ(solve("centerhook", 2, two), 0);
+  ASSERT_EQ(solve("centerhook", 2, one, "--threads 1"), 0);
+  auto text = [](const fs::path& d) {
+    std::ifstream f(d / "plan.json");
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  const std::string a = text(two);
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == text(one)) << "plan.json differs between --threads 2 and --threads 1 (CenterHook seed 2)";
+  if (std::system("command -v taskset > /dev/null 2>&1") == 0) {
+    const std::string cmd = "taskset -c 0 " + std::string(TANGLE_BINARY) + " solve " + src("scenarios/centerhook.yaml") +
+                            " --seed 2 --out " + core.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_TRUE(a == text(core)) << "plan.json differs when both threads share one core (CenterHook seed 2)";
+  }
+  nlohmann::json rep = nlohmann::json::parse(std::ifstream(two / "report.json"));
+  EXPECT_GT(rep["time"]["recheck"].get<double>(), 0.0) << rep.dump();
+  for (const auto& d : {two, one, core}) {
+    fs::remove_all(d);
+    fs::remove(d.string() + ".log");
+  }
+}

@@ -83,19 +83,27 @@ bool Search::handoff(Track& t, Arm holder, const Candidate& c, const std::vector
   const std::vector<ArmQ> back = backOff(holder, released, d_.get());
   if (back.empty()) return fail(kNoBackOffLine, FP::Retreat);
   const std::uint64_t retreatSeed = nextArmSeed();
-  std::atomic<bool> cancel{false};
-  const ob::PlannerTerminationCondition retreatPtc([&] { return cancel.load() || ptc_(); });
   ArmPlan away;
-  std::thread worker([&] { away = planRetreat(holder, released, back, retreatPtc, retreatSeed); });
-  // The candidate arm is still where it was (at rest, open, except right after a replan).
-  const bool reached = approachAlong(t, c.arm, *c.grasp, atK, line, plan::holderOf(holder));
-  if (!reached) cancel = true;
-  const auto waitStart = std::chrono::steady_clock::now();
-  worker.join();
-  // The part of the retreat's planning the approach did not hide.
-  st_.time.armPlanning += std::chrono::duration<double>(std::chrono::steady_clock::now() - waitStart).count();
-  ++st_.armPlanningCalls;
-  if (!reached) return false;
+  if (workers() > 1) {
+    std::atomic<bool> cancel{false};
+    const ob::PlannerTerminationCondition retreatPtc([&] { return cancel.load() || ptc_(); });
+    std::thread worker([&] { away = planRetreat(holder, released, back, retreatPtc, retreatSeed); });
+    // The candidate arm is still where it was (at rest, open, except right after a replan).
+    const bool reached = approachAlong(t, c.arm, *c.grasp, atK, line, plan::holderOf(holder));
+    if (!reached) cancel = true;
+    const auto waitStart = std::chrono::steady_clock::now();
+    worker.join();
+    // The part of the retreat's planning the approach did not hide.
+    st_.time.armPlanning += std::chrono::duration<double>(std::chrono::steady_clock::now() - waitStart).count();
+    ++st_.armPlanningCalls;
+    if (!reached) return false;
+  } else {  // one thread: the same two plans (same seeds), one after the other
+    const bool reached = approachAlong(t, c.arm, *c.grasp, atK, line, plan::holderOf(holder));
+    ++st_.armPlanningCalls;
+    if (!reached) return false;
+    away = planRetreat(holder, released, back, ptc_, retreatSeed);
+    st_.time.armPlanning += away.planSeconds;
+  }
   // The old holder opens, backs off along its tool axis and goes to its rest pose.
   t.marks.push_back({t.frames.size(), plan::EventType::Release, holder, -1});  // the first opening frame
   std::vector<double> both = t.frames.back().state;

@@ -32,7 +32,7 @@ bool searchDebug() {
 Search::Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o, ob::PlannerTerminationCondition ptc,
                plan::SolveReport& stats)
     : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(w.scratchData()) {
-  for (int t = 1; t < kWorkers; ++t) workerData_.push_back(w.scratchData());
+  for (int t = 1; t < workers(); ++t) workerData_.push_back(w.scratchData());
   for (Arm s : {Arm::Right, Arm::Left}) {
     rest_[static_cast<std::size_t>(plan::index(s))] = w.robot().keyArm("side", s);
     tucked_[static_cast<std::size_t>(plan::index(s))] = w.robot().keyArm("tucked", s);
@@ -226,11 +226,11 @@ std::vector<Search::Candidate> Search::candidates(int k, const std::vector<doubl
   for (Arm s : {Arm::Right, Arm::Left})
     if (!holder || s != *holder)
       for (const Grasp& g : w_.grasps()) jobs.emplace_back(s, &g);
-  // Candidates are independent: evaluate them on kWorkers threads (one mjData each; the
-  // collision checkers are thread-safe) and collect them in job order.
+  // Candidates are independent: evaluate them on the workers (one mjData each; the collision
+  // checkers are thread-safe) and collect them in job order.
   std::vector<std::optional<Candidate>> results(jobs.size());
   forEachParallel(
-      jobs.size(), kWorkers,
+      jobs.size(), workers(),
       [&](size_t j, int worker) {
         mjData* d = worker == 0 ? d_.get() : workerData_[static_cast<size_t>(worker - 1)].get();
         results[j] = evaluate(jobs[j].first, *jobs[j].second, k, end, state, holder, d);

@@ -5,6 +5,7 @@
 // together (approach, hand-off, retreat, release) into a Track.
 #include <ompl/base/PlannerTerminationCondition.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -90,6 +91,7 @@ class Search {
   bool fail(std::string why, plan::FailedPhase phase);
 
   const ArmQ& rest(Arm s) const { return rest_[static_cast<std::size_t>(plan::index(s))]; }
+  int workers() const { return std::max(1, o_.threads); }
 
   const ManipWorld& w_;
   std::vector<sim::Pose> path_;

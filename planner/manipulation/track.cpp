@@ -33,19 +33,20 @@ void Track::dropFirstFrame() {
   for (Motion& mo : motions) mo.first = mo.first > 0 ? mo.first - 1 : 0;
 }
 
-double simplifyMotions(Track& t, const ManipWorld& w, const ompl::base::PlannerTerminationCondition& ptc) {
+bool simplifyMotions(Track& t, const ManipWorld& w, const ompl::base::PlannerTerminationCondition& ptc, int workers,
+                     double& seconds) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::optional<ArmPlan>> simplified(t.motions.size());
   forEachParallel(
-      t.motions.size(), kWorkers,
+      t.motions.size(), std::max(1, workers),
       [&](size_t j, int) {
         const Motion& mo = t.motions[j];
         simplified[j] = simplifyArmMotion(w, mo.side, mo.base, mo.waypoints, mo.seed);
       },
       [&] { return static_cast<bool>(ptc); });
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (std::any_of(simplified.begin(), simplified.end(), [](const auto& s) { return !s; })) return false;
   for (size_t j = t.motions.size(); j-- > 0;) {
-    if (!simplified[j]) continue;
     const Motion& mo = t.motions[j];
     std::vector<Frame> fresh;
     fresh.reserve(simplified[j]->path.size());
@@ -62,7 +63,7 @@ double simplifyMotions(Track& t, const ManipWorld& w, const ompl::base::PlannerT
       if (m.frame >= mo.first + mo.count) m.frame = static_cast<size_t>(static_cast<std::ptrdiff_t>(m.frame) + delta);
   }
   t.motions.clear();
-  return seconds;
+  return true;
 }
 
 namespace {

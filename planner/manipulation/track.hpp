@@ -53,9 +53,11 @@ struct Track {
 
 // Shortens the free arm motions (OMPL reduceVertices + shortcutPath in the scene each was planned
 // in, each from its own seed, so on several threads at once) and splices them in, last first so
-// earlier frame indices stay put. At the deadline the remaining ones keep RRTConnect's path.
-// Returns the seconds it took.
-double simplifyMotions(Track& t, const ManipWorld& w, const ompl::base::PlannerTerminationCondition& ptc);
+// earlier frame indices stay put. False, and `t` unchanged, if the deadline came before every
+// motion was simplified: a plan with some motions left as RRTConnect's would depend on the
+// machine's speed, not on the seed alone. `seconds`: the time it took.
+bool simplifyMotions(Track& t, const ManipWorld& w, const ompl::base::PlannerTerminationCondition& ptc, int workers,
+                     double& seconds);
 
 // The plan's samples (time-stamped from 0 by the joint and ring speed limits, continuous joints
 // unwrapped) and events (a release carries the id of the grasp it ends; `initial`: the grasps

@@ -18,6 +18,6 @@ inline constexpr int kCandidatesPerSwitch = 6;     // best candidates tried (the
 inline constexpr double kJointSpeed = 0.6;         // rad/s, for the plan's time stamps
 inline constexpr double kRingSpeed = 0.04;         // m/s
 inline constexpr double kMinDt = 0.004;            // s
-inline constexpr int kWorkers = 2;                 // threads for grasp-candidate evaluation (2-core machines)
+inline constexpr int kWorkers = 2;                 // level 2's threads by default (SolveOptions::threads; 2-core machines)
 
 }  // namespace tangle::planner::tuning

@@ -3,6 +3,8 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 
 #include <chrono>
+#include <cstdio>
+#include <optional>
 
 #include "planner/manipulation/search.hpp"
 #include "planner/manipulation/track.hpp"
@@ -87,7 +89,27 @@ struct SolveRun {
     res.report.motionSeconds = p.duration();
     res.report.success = true;
     res.report.time.total = since(t0);
+    res.report.time.recheck = recheck(track, w);
     return res;
+  }
+
+  // The seconds one more collision check of every sample takes (full scene at the follow
+  // clearance, the holding grippers allowed on the ring): the plan's own check cost, which
+  // total / recheck compares a solve with on any machine. Not part of `total`.
+  static double recheck(const Track& track, const ManipWorld& w) {
+    const auto t = Clock::now();
+    int offending = 0;
+    for (const Frame& f : track.frames) {
+      const std::optional<plan::Arm> one = f.holder == plan::Holder::Right  ? std::optional(plan::Arm::Right)
+                                           : f.holder == plan::Holder::Left ? std::optional(plan::Arm::Left)
+                                                                            : std::nullopt;
+      offending += !w.checkFollow(f.state, one, f.holder == plan::Holder::Both).valid;
+    }
+    const double seconds = since(t);
+    if (searchDebug())
+      std::fprintf(stderr, "recheck: %zu samples in %.3f s, %d not clear by the follow clearance (approach, grasp)\n",
+                   track.frames.size(), seconds, offending);
+    return seconds;
   }
 };
 
@@ -100,7 +122,10 @@ SolveResult levelTwo(SolveRun& run, const Scenario& s, const ManipWorld& w, cons
   SearchFailure why;
   std::optional<Track> track = start(search, why);
   if (!track) return run.fail(why.why, why.phase);
-  run.res.report.time.simplification += simplifyMotions(*track, w, run.ptc);
+  double seconds = 0;
+  const bool simplified = simplifyMotions(*track, w, run.ptc, o.threads, seconds);
+  run.res.report.time.simplification += seconds;
+  if (!simplified) return run.fail("time limit reached while simplifying the arm motions", FailedPhase::TimeLimit);
   return run.succeed(*track, w, s, initial);
 }
 

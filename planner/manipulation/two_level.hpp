@@ -11,6 +11,7 @@
 #include "plan/plan.hpp"
 #include "plan/report.hpp"
 #include "planner/manipulation/solve_context.hpp"
+#include "planner/manipulation/tuning.hpp"
 #include "planner/scenario.hpp"
 #include "sim/pose.hpp"
 
@@ -23,6 +24,9 @@ struct SolveOptions {
   std::uint64_t seed = 1;
   double timeLimit = -1;         // s for the whole solve; <= 0: the scenario's
   std::string savedSceneXml;     // where to write the compiled model ("" = nowhere)
+  // Level 2's threads (docs/manipulation.md, "Threads"); 1 runs everything on the calling
+  // thread. Only the timing depends on it, never the plan.
+  int threads = tuning::kWorkers;
 };
 
 struct SolveResult {
