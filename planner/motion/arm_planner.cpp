@@ -119,6 +119,56 @@ class SeededSimplifier : public og::PathSimplifier {
   }
 };
 
+// Are states 1..n-1 of a line (consecutive ones within kFineSweepStep of sweep) all clear by
+// the follow clearance? The answer of fine-checking each in turn, found with fewer checks:
+// first a few fine checks coarse to fine (a blocked line, the usual case for a rejected
+// candidate, fails there), then transit checks every kCoverSweep of sweep: between two states
+// clear by the transit clearance and at most kCoverSweep apart no point comes closer to
+// anything than kTransitClearance - kCoverSweep / 2 = kFollowClearance, so every state between
+// them passes the fine check; only the states not covered so (near the ring and the card) are
+// fine-checked, again coarse to fine.
+template <class Fine, class Transit>
+bool coverLine(const std::vector<ArmQ>& line, const Fine& fine, const Transit& transit) {
+  const size_t last = line.size() - 1;
+  if (last == 0) return true;
+  std::vector<size_t> order{last};  // the end, then halving the gaps
+  for (size_t stride = std::bit_ceil(last) / 2; stride >= 1; stride /= 2)
+    for (size_t j = stride; j < last; j += 2 * stride) order.push_back(j);
+  std::vector<char> known(line.size(), 0);
+  size_t k = 0;
+  for (; k < order.size() && k < kLineProbes; ++k) {
+    if (!fine(order[k])) return false;
+    known[order[k]] = 1;
+  }
+  // Anchors from state 1 on, each as far from the previous as kCoverSweep allows, the end last.
+  std::vector<size_t> anchors{1};
+  double since = 0;
+  for (size_t j = 2; j <= last; ++j) {
+    const double step = sweep(line[j - 1], line[j]);
+    if (since + step > kCoverSweep && anchors.back() != j - 1) {
+      anchors.push_back(j - 1);
+      since = 0;
+    }
+    since += step;
+    if (since > kCoverSweep) {  // one substep longer than kCoverSweep: nothing to cover across it
+      anchors.push_back(j);
+      since = 0;
+    }
+  }
+  if (anchors.back() != last) anchors.push_back(last);
+  std::vector<char> clear(anchors.size());
+  for (size_t a = 0; a < anchors.size(); ++a) clear[a] = transit(anchors[a]);
+  for (size_t a = 0; a < anchors.size(); ++a) {
+    if (!clear[a]) continue;
+    known[anchors[a]] = 1;
+    if (a + 1 < anchors.size() && clear[a + 1])
+      for (size_t j = anchors[a]; j <= anchors[a + 1]; ++j) known[j] = 1;
+  }
+  for (; k < order.size(); ++k)
+    if (!known[order[k]] && !fine(order[k])) return false;
+  return true;
+}
+
 }  // namespace
 
 namespace {
@@ -266,33 +316,27 @@ std::vector<ArmQ> toolLine(const ManipWorld& w, mjData* d, Arm side, std::vector
     w.robot().setArm(state, side, out.back());
     return true;
   };
-  auto fineValid = [&](size_t j) {
+  auto valid = [&](size_t j, bool fine) {
     std::vector<double> s = state;
     w.robot().setArm(s, side, out[j]);
-    return w.checkTransit(s, side, touchRing, true).valid;
+    return w.checkTransit(s, side, touchRing, fine).valid;
   };
-  // The first minDist has no way out before its end, so it is found whole by IK and then checked
-  // coarse to fine (its end, then halving the gaps): a blocked line, the usual case for a
-  // rejected grasp candidate, is found after a few checks instead of up to its end. The states
-  // and the answer are those of checking them in order.
+  // The first minDist has no way out before its end, so it is found whole by IK first.
   int i = 1;
   for (;; ++i) {
     if (i * kStep > maxDist + 1e-12 || !extend(i)) return {};
     if (i * kStep >= minDist - 1e-12) break;
   }
-  const size_t last = out.size() - 1;
-  bool ok = fineValid(last);
-  for (size_t stride = std::bit_ceil(last) / 2; ok && stride >= 1; stride /= 2)
-    for (size_t j = stride; j < last && ok; j += 2 * stride) ok = fineValid(j);
-  if (!ok) return {};
-  if (w.checkTransit(state, side, touchRing, false).valid) return out;
+  if (!coverLine(out, [&](size_t j) { return valid(j, true); }, [&](size_t j) { return valid(j, false); }))
+    return {};
+  if (valid(out.size() - 1, false)) return out;
   ++i;
   // Beyond minDist: on until a state is clear by the transit clearance, each step checked in turn.
   for (; i * kStep <= maxDist + 1e-12; ++i) {
     const size_t before = out.size();
     if (!extend(i)) return {};
     for (size_t j = before; j < out.size(); ++j)
-      if (!fineValid(j)) return {};
+      if (!valid(j, true)) return {};
     if (w.checkTransit(state, side, touchRing, false).valid) return out;
   }
   return {};

@@ -24,6 +24,11 @@ double sweep(const std::array<double, 7>& a, const std::array<double, 7>& b);
 inline constexpr double kTransitSweepStep = 2 * kTransitClearance;
 // Tool lines (approach / back-off) are checked every 2 x 0.5 mm of sweep at 0.5 mm clearance.
 inline constexpr double kFineSweepStep = 2 * kFollowClearance;
+// A line's states between two that are clear by the transit clearance and at most this far apart
+// (sweep along the line) are clear by the follow clearance without a check of their own.
+inline constexpr double kCoverSweep = 2 * (kTransitClearance - kFollowClearance);
+// Fine checks (coarse to fine) a line gets before the transit checks that cover the rest.
+inline constexpr std::size_t kLineProbes = 8;
 
 struct ArmPlan {
   bool ok = false;
