@@ -7,6 +7,9 @@ add_library(tangle_planner
   object/ring_planner.cpp
   object/ring_problem.cpp
   object/baselines.cpp
+  object/card_layout.cpp
+  object/chord_pose.cpp
+  object/hook_sampler.cpp
   arm/arm_chain.cpp
   arm/robot.cpp
   grasp/grasp_set.cpp
