@@ -1,7 +1,9 @@
 // `tangle ring SCENARIO.yaml [--planner roadmap|RRTConnect|PRM|LazyPRM|BITstar|KPIECE1]
 //   [--sampler uniform|bridge|obstacle] [--runs N] [--seed N] [--time-limit S] [--out DIR]`: level 1 alone.
-// --planner roadmap (default): one query through the shipped roadmap; writes DIR/ring_path.json
-// (world-frame ring poses, densified) and prints the timing. With --runs N it runs seeds
+// --planner roadmap (default): one query through the shipped roadmap (grown at query time when its
+// links do not reach: Algorithm 1's RunPlanner, on a copy); writes DIR/ring_path.json
+// (world-frame ring poses, densified, and how the query was answered) and prints the timing;
+// --keep-grown FILE saves the roadmap the query grew (never the shipped file). With --runs N it runs seeds
 // seed..seed+N-1 and prints one line per run and a summary (--out then optional: the first run).
 // Any other planner: an OMPL planner from scratch (planner/object/baselines.hpp), N runs (default
 // 1, seeds seed..seed+N-1, default limit 30 s each), one line per run and a summary; with --runs
@@ -24,7 +26,7 @@ namespace tangle::apps {
 namespace {
 
 struct RingArgs {
-  std::string scenario, out;
+  std::string scenario, out, keepGrown;
   std::string planner = "roadmap", sampler = "uniform";
   std::uint64_t seed = 1;
   int runs = 0;  // 0: not given
@@ -38,7 +40,7 @@ void writeJson(const std::string& path, const nlohmann::json& j) {
 }
 
 void writeRingPath(const RingArgs& a, const planner::Scenario& s, const planner::RingWorld& world,
-                   const planner::Roadmap& roadmap, const planner::RingQueryResult& r, std::uint64_t seed) {
+                   const planner::Roadmap& roadmap, bool trusted, const planner::RingQueryResult& r, std::uint64_t seed) {
   std::filesystem::create_directories(a.out);
   nlohmann::json j;
   j["scenario"] = a.scenario;
@@ -47,10 +49,16 @@ void writeRingPath(const RingArgs& a, const planner::Scenario& s, const planner:
   j["frame"] = "world";
   j["solved"] = r.solved;
   if (!r.solved) j["failure"] = r.failure;
+  if (!r.solved) j["failed_phase"] = r.failedPhase;
+  j["answered_by"] = r.answeredBy;
   j["seconds"] = r.seconds;
   j["collision_checks"] = r.collisionChecks;
   j["roadmap"] = {{"file", s.roadmap}, {"vertices", roadmap.vertexCount()}, {"edges", roadmap.edgeCount()},
+                  {"trusted", trusted},
                   {"path_edges", r.roadmapPathEdges}, {"edges_invalidated", r.edgesInvalidated}};
+  j["query_time_growth"] = {{"ran", !r.growthPlanner.empty()}, {"planner", r.growthPlanner},
+                            {"grown_vertices", r.grownVertices}, {"grown_edges", r.grownEdges},
+                            {"samples", r.growthSamples}, {"seconds", r.growthSeconds}};
   j["card_pose"] = world.cardPose().toArray7();
   nlohmann::json poses = nlohmann::json::array();
   for (const auto& p : r.path) poses.push_back((world.cardPose() * p).toArray7());
@@ -84,11 +92,12 @@ planner::RunSummary roadmapRuns(const RingArgs& a, const planner::Scenario& s,
     const auto r = p.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(limit));
     secs.push_back(r.seconds);
     ok.push_back(r.solved);
-    if (i == 0 && !a.out.empty()) writeRingPath(a, s, *world, *roadmap, r, seed);
+    if (i == 0 && !a.out.empty()) writeRingPath(a, s, *world, *roadmap, p.trustsRoadmap(), r, seed);
     if (verbose)
-      std::printf("run %d roadmap seed %llu: %s in %.2f ms, %zu poses, %ld collision checks%s%s\n", i + 1,
+      std::printf("run %d roadmap seed %llu: %s in %.2f ms, %zu poses, %ld collision checks, %s%s%s\n", i + 1,
                   static_cast<unsigned long long>(seed), r.solved ? "solved" : "FAILED", r.seconds * 1e3,
-                  r.path.size(), r.collisionChecks, r.solved ? "" : ": ", r.solved ? "" : r.failure.c_str());
+                  r.path.size(), r.collisionChecks, r.solved ? r.answeredBy.c_str() : r.failedPhase.c_str(),
+                  r.solved ? "" : ": ", r.solved ? "" : r.failure.c_str());
   }
   return planner::summarize(secs, ok);
 }
@@ -109,13 +118,26 @@ int runRoadmap(const RingArgs& a) {
   planner::RingPlanner planner(world, roadmap, params, a.seed);
   const double limit = a.timeLimit > 0 ? a.timeLimit : s.timeLimit;
   const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(limit));
-  writeRingPath(a, s, *world, *roadmap, r, a.seed);
+  writeRingPath(a, s, *world, *roadmap, planner.trustsRoadmap(), r, a.seed);
+  if (!a.keepGrown.empty()) {
+    if (r.grownRoadmap) {
+      planner::Roadmap kept = *r.grownRoadmap;
+      kept.notes.push_back("grown at query time by tangle ring " + a.scenario + " --seed " + std::to_string(a.seed));
+      kept.save(a.keepGrown);
+      std::printf("grown roadmap (%d vertices, %d edges) -> %s\n", kept.vertexCount(), kept.edgeCount(), a.keepGrown.c_str());
+    } else {
+      std::printf("the query did not grow the roadmap; %s not written\n", a.keepGrown.c_str());
+    }
+  }
   if (!r.solved) {
-    std::fprintf(stderr, "tangle: %s: no ring path: %s (%.3f s)\n", a.scenario.c_str(), r.failure.c_str(), r.seconds);
+    std::fprintf(stderr, "tangle: %s: no ring path (%s): %s (%.3f s)\n", a.scenario.c_str(), r.failedPhase.c_str(),
+                 r.failure.c_str(), r.seconds);
     return 1;
   }
-  std::printf("%s: ring path of %zu poses (%zu waypoints) in %.2f ms, %ld collision checks -> %s/ring_path.json\n",
-              s.name.c_str(), r.path.size(), r.waypoints.size(), r.seconds * 1e3, r.collisionChecks, a.out.c_str());
+  std::printf("%s: ring path of %zu poses (%zu waypoints) in %.2f ms, %ld collision checks, %s", s.name.c_str(),
+              r.path.size(), r.waypoints.size(), r.seconds * 1e3, r.collisionChecks, r.answeredBy.c_str());
+  if (r.grownVertices) std::printf(" (+%d vertices in %.3f s, %d samples)", r.grownVertices, r.growthSeconds, r.growthSamples);
+  std::printf(" -> %s/ring_path.json\n", a.out.c_str());
   return 0;
 }
 
@@ -177,6 +199,7 @@ void addRingCommand(CLI::App& app) {
   cmd->add_option("--time-limit", a->timeLimit, "seconds per run (default: the scenario's; baselines 30)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", a->out, "output folder (required for a single roadmap run)");
+  cmd->add_option("--keep-grown", a->keepGrown, "save the roadmap grown at query time to this file (single roadmap run)");
   cmd->callback([a] {
     const auto& planners = planner::baselinePlanners();
     const auto& samplers = planner::baselineSamplers();
@@ -185,6 +208,11 @@ void addRingCommand(CLI::App& app) {
                        "unknown planner '" + a->planner + "' (roadmap, RRTConnect, PRM, LazyPRM, BITstar, KPIECE1)");
     if (std::find(samplers.begin(), samplers.end(), a->sampler) == samplers.end())
       throw InputError("command line", "--sampler", "unknown sampler '" + a->sampler + "' (uniform, bridge, obstacle)");
+    if (!a->keepGrown.empty() && (a->planner != "roadmap" || a->runs > 0))
+      throw InputError("command line", "--keep-grown", "only with a single roadmap run (no --runs, --planner roadmap)");
+    if (!a->keepGrown.empty() && std::filesystem::exists(a->keepGrown) &&
+        std::filesystem::equivalent(a->keepGrown, planner::loadScenario(a->scenario).roadmap))
+      throw InputError("command line", "--keep-grown", "is the scenario's own roadmap; a query never overwrites it");
     const int rc = a->planner == "roadmap" ? runRoadmap(*a) : runBaselines(*a);
     if (rc) throw CLI::RuntimeError(rc);
   });

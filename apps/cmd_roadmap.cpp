@@ -1,4 +1,6 @@
-// `tangle roadmap init|info|add|grow`: the human-in-the-loop tools of Algorithm 1.
+// `tangle roadmap init|info|add|grow`: the human-in-the-loop tools of Algorithm 1;
+// `tangle roadmap auto OBJECT_MODEL --out FILE [--seed N] [--time S]`: a roadmap from the
+// geometry alone (planner/object/auto_roadmap.hpp).
 // Poses are in the card frame: x,y,z,qw,qx,qy,qz or x,y,z:ROT (e.g. -0.08,0.08,0:y90z180).
 #include <chrono>
 #include <cmath>
@@ -7,7 +9,10 @@
 #include <filesystem>
 #include <map>
 
+#include <ctime>
+
 #include "apps/commands.hpp"
+#include "planner/object/auto_roadmap.hpp"
 #include "planner/object/ring_planner.hpp"
 #include "planner/scenario.hpp"
 #include "sim/error.hpp"
@@ -19,10 +24,10 @@ using planner::Roadmap;
 
 struct RoadmapArgs {
   std::string roadmap, model = sim::sourcePath("models/puzzle/ring_card.xml");
-  std::string pose, start, goal;
+  std::string pose, start, goal, out;
   double seconds = 10;
   std::uint64_t seed = 1;
-  bool verify = false;
+  bool verify = false, restamp = false;
 };
 
 std::shared_ptr<planner::RingWorld> world(const RoadmapArgs& a) {
@@ -42,9 +47,16 @@ void printSummary(const Roadmap& r) {
 }
 
 void info(const RoadmapArgs& a) {
-  const Roadmap r = Roadmap::load(a.roadmap);
+  Roadmap r = Roadmap::load(a.roadmap);
   std::printf("%s: ", a.roadmap.c_str());
   printSummary(r);
+  if (r.geometry.empty()) std::printf("validation: none (every edge is re-checked when a query uses it)\n");
+  else if (!r.validated)
+    std::printf("validation: %s: not trusted, edges re-checked when a query uses them\n",
+                r.storedHash.empty() ? "no content_hash (an old file, or saved unvalidated)"
+                                     : "the content does not match its content_hash (edited by hand?)");
+  else std::printf("validation: %s, content hash %s\n", r.geometry.c_str(), r.contentHash().c_str());
+  if (a.restamp && !a.verify) throw InputError("command line", "--restamp", "needs --verify (only a verified roadmap is stamped)");
   if (!a.verify) return;
   // Re-check every vertex and edge against the model: catches a roadmap grown on other geometry.
   auto w = world(a);
@@ -54,6 +66,12 @@ void info(const RoadmapArgs& a) {
   for (const auto& e : r.edges()) badE += !planner::checkRingMotion(*w, r.vertex(e.a), r.vertex(e.b), params.resolution);
   std::printf("verify on %s: %d invalid vertices, %d invalid edges\n", a.model.c_str(), badV, badE);
   if (badV || badE) throw CLI::RuntimeError(1);
+  if (!a.restamp) return;
+  // Everything checked on this model: record what it was validated against, with its hash.
+  r.geometry = planner::RingPlanner(w, std::make_shared<Roadmap>(), params, 1).validationKey();
+  r.validated = true;
+  r.save(a.roadmap);
+  std::printf("stamped %s: %s, content hash %s\n", a.roadmap.c_str(), r.geometry.c_str(), r.contentHash().c_str());
 }
 
 void add(const RoadmapArgs& a) {
@@ -88,6 +106,41 @@ void grow(const RoadmapArgs& a) {
   printSummary(*roadmap);
 }
 
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void autoBuild(const RoadmapArgs& a) {
+  if (std::filesystem::exists(a.out) && std::filesystem::is_directory(a.out))
+    throw InputError(a.out, "", "is a directory (--out names the roadmap file)");
+  auto w = world(a);
+  planner::AutoRoadmapOptions o;
+  o.seed = a.seed;
+  Roadmap r;
+  const double cpu0 = processCpuSeconds();
+  const auto rep = planner::buildAutoRoadmap(w, {}, o, ompl::base::timedPlannerTerminationCondition(a.seconds), r);
+  const double cpu = processCpuSeconds() - cpu0;
+  std::string sites;
+  for (const auto& s : rep.sites) sites += (sites.empty() ? "" : ", ") + s;
+  r.notes.push_back("tangle roadmap auto " + a.model + " --seed " + std::to_string(a.seed));
+  r.notes.push_back("hook sites: " + sites);
+  std::printf("hook sites (%zu): %s\n", rep.sites.size(), sites.c_str());
+  std::printf("plane roadmap: %d chord poses kept of %d, %d plane edges\n", rep.planeNodes, rep.planeSamples,
+              rep.planeEdges);
+  std::printf("lifted: %d vertices, %d edges (MuJoCo refused %d vertices, %d edges); %d exits, %d free poses\n",
+              rep.liftedVertices, rep.liftedEdges, rep.rejectedVertices, rep.rejectedEdges, rep.exitVertices,
+              rep.freeVertices);
+  std::printf("GrowRoadmap: %d pairs, %d joined; %d vertices dropped\n", rep.growPairs, rep.growConnected,
+              rep.droppedVertices);
+  for (const auto& [name, sec] : rep.stages) std::printf("  %-20s %7.2f s\n", name.c_str(), sec);
+  std::printf("%s: %s; %.1f s wall, %.1f s CPU; ", a.out.c_str(), rep.message.c_str(), rep.seconds, cpu);
+  printSummary(r);
+  if (rep.components != 1 || rep.sites.empty()) throw CLI::RuntimeError(1);
+  r.save(a.out);
+}
+
 }  // namespace
 
 void addRoadmapCommand(CLI::App& app) {
@@ -108,6 +161,7 @@ void addRoadmapCommand(CLI::App& app) {
   auto* inf = cmd->add_subcommand("info", "vertices, edges and connected components");
   common(inf);
   inf->add_flag("--verify", a->verify, "re-check every vertex and edge against the model");
+  inf->add_flag("--restamp", a->restamp, "with --verify: if all is valid, store the validation key and content hash");
   inf->callback([a] { info(*a); });
   auto* ad = cmd->add_subcommand("add", "add one pose, linked to its nearest vertices");
   common(ad);
@@ -129,6 +183,13 @@ void addRoadmapCommand(CLI::App& app) {
           "SECONDS"));
   gr->add_option("--seed", a->seed, "random seed");
   gr->callback([a] { grow(*a); });
+  auto* au = cmd->add_subcommand("auto", "build a roadmap from the object model's geometry alone");
+  au->add_option("model", a->model, "object-only model (card, stand, ring)")->required();
+  au->add_option("--out", a->out, "roadmap file to write")->required();
+  au->add_option("--seed", a->seed, "random seed");
+  au->add_option("--time", a->seconds, "time limit in seconds (default 300)")->check(CLI::PositiveNumber);
+  au->preparse_callback([a](std::size_t) { a->seconds = 300; });
+  au->callback([a] { autoBuild(*a); });
 }
 
 }  // namespace tangle::apps

@@ -8,17 +8,26 @@
 // roadmap loaded once per problem) over seeds seed..seed+runs-1, each seed repeated R times
 // (default 1), with median/min/max wall time, median thread CPU time (robust to a loaded
 // machine), collision checks and path length — the figures of docs/ring-planner.md.
+// --families takeout,changehole,flipreinsert,centerhook [--instances N] [--roadmap FILE]
+// [--model FILE]: random valid level-1 instances of each problem type (HookSampler: every hook
+// site, both signs, random spin/tilt/offset; TakeOut goals free in front of the card), each
+// queried once within --time-limit and its path re-checked (ringPathProblem); success rate,
+// times, and how the queries were answered.
 #include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <ctime>
+#include <random>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "planner/object/baselines.hpp"
+#include "planner/object/hook_sampler.hpp"
 #include "planner/object/ring_problem.hpp"
 #include "sim/error.hpp"
 #include "sim/world.hpp"
@@ -94,6 +103,66 @@ std::string roadmapOnly(const std::vector<std::string>& problems, int runs, int 
   return t.str();
 }
 
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return -1;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1)];
+}
+
+Problem familyProblem(const std::string& name) {
+  for (Problem p : {Problem::TakeOut, Problem::ChangeHole, Problem::FlipReinsert, Problem::CenterHook}) {
+    std::string lower = problemName(p);
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (lower == name) return p;
+  }
+  throw InputError("command line", "--families", "unknown family '" + name + "' (takeout, changehole, flipreinsert, centerhook)");
+}
+
+// Random instances per problem type, one query each through `roadmapFile`, re-checked.
+std::string families(const std::vector<std::string>& names, int instances, const std::string& model,
+                     const std::string& roadmapFile, double limit, std::uint64_t seed) {
+  auto world = std::make_shared<RingWorld>(sim::loadModel(model), model);
+  auto roadmap = std::make_shared<Roadmap>(Roadmap::load(roadmapFile));
+  const HookSampler sampler(world);
+  std::ostringstream t;
+  t << "| family | instances | solved | re-checked | median ms | 90% ms | max ms | median CPU ms | via roadmap links | grown | median grown ms |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t f = 0; f < names.size(); ++f) {
+    const Problem problem = familyProblem(names[f]);
+    std::mt19937_64 rng(seed * 1000003 + f);
+    std::vector<double> ms, cpu, grownMs;
+    int solved = 0, verified = 0, linked = 0, grown = 0, made = 0;
+    for (int i = 0; i < instances; ++i) {
+      const auto inst = sampler.instance(problem, rng);
+      if (!inst) throw InputError(model, "", "no " + problemName(problem) + " instance: the geometry has no such site");
+      ++made;
+      RingPlanner p(world, roadmap, {}, seed + static_cast<std::uint64_t>(i));
+      const double c0 = threadCpuSeconds();
+      const auto r = p.query(inst->start, inst->goal, ompl::base::timedPlannerTerminationCondition(limit));
+      cpu.push_back((threadCpuSeconds() - c0) * 1e3);
+      ms.push_back(r.seconds * 1e3);
+      solved += r.solved;
+      std::string problemText = r.solved ? ringPathProblem(*world, problem, inst->start, inst->goal, r.path) : r.failure;
+      verified += r.solved && problemText.empty();
+      if (r.solved && r.grownVertices == 0) ++linked;
+      if (r.grownVertices > 0) {
+        ++grown;
+        grownMs.push_back(r.seconds * 1e3);
+      }
+      if (!problemText.empty())
+        std::fprintf(stderr, "%s #%d (%s -> %s): %s%s\n", names[f].c_str(), i, inst->startSite.c_str(),
+                     inst->goalSite.empty() ? "free" : inst->goalSite.c_str(), r.solved ? "RE-CHECK FAILED: " : "", problemText.c_str());
+    }
+    char b[320];
+    std::snprintf(b, sizeof b, "| %s | %d | %d (%.0f%%) | %d | %.2f | %.2f | %.2f | %.2f | %d | %d | %.1f |\n",
+                  problemName(problem).c_str(), made, solved, 100.0 * solved / std::max(made, 1), verified, median(ms),
+                  percentile(ms, 0.9), *std::max_element(ms.begin(), ms.end()), median(cpu), linked, grown, median(grownMs));
+    t << b;
+    std::fprintf(stderr, "%s", b);
+  }
+  return t.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,6 +175,15 @@ int main(int argc, char** argv) {
   std::string out;
   bool roadmapOnlyMode = false;
   int reps = 1;
+  std::vector<std::string> familyNames;
+  int instances = 50;
+  std::string model = sim::sourcePath("models/puzzle/ring_card.xml");
+  std::string roadmapFile = sim::sourcePath("scenarios/roadmaps/ring_card.yaml");
+  app.add_option("--families", familyNames, "random level-1 instances of these problem types (comma-separated)")
+      ->delimiter(',');
+  app.add_option("--instances", instances, "with --families: instances per family")->check(CLI::PositiveNumber);
+  app.add_option("--model", model, "with --families: object-only model");
+  app.add_option("--roadmap", roadmapFile, "with --families: roadmap file");
   app.add_flag("--roadmap-only", roadmapOnlyMode, "only our roadmap planner's query times (no baselines)");
   app.add_option("--reps", reps, "with --roadmap-only: repetitions of each seed")->check(CLI::PositiveNumber);
   app.add_option("--runs", runs, "runs (seeds) per cell")->check(CLI::PositiveNumber);
@@ -124,6 +202,16 @@ int main(int argc, char** argv) {
     for (const auto& s : samplers)
       if (std::find(baselineSamplers().begin(), baselineSamplers().end(), s) == baselineSamplers().end())
         throw InputError("command line", "--samplers", "unknown sampler '" + s + "'");
+    if (!familyNames.empty()) {
+      const std::string table = families(familyNames, instances, model, roadmapFile, limit, seed);
+      std::fputs(table.c_str(), stdout);
+      if (!out.empty()) {
+        std::ofstream f(out);
+        if (!f) throw InputError(out, "", "cannot write");
+        f << table;
+      }
+      return 0;
+    }
     if (roadmapOnlyMode) {
       const std::string table = roadmapOnly(problems, runs, reps, seed);
       std::fputs(table.c_str(), stdout);

@@ -5,11 +5,13 @@ add_library(tangle_planner
   object/ring_world.cpp
   object/ring_space.cpp
   object/ring_planner.cpp
+  object/ring_query.cpp
   object/ring_problem.cpp
   object/baselines.cpp
   object/card_layout.cpp
   object/chord_pose.cpp
   object/hook_sampler.cpp
+  object/auto_roadmap.cpp
   arm/arm_chain.cpp
   arm/robot.cpp
   grasp/grasp_set.cpp

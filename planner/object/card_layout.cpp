@@ -162,10 +162,13 @@ void CardLayout::readBlockers(const RingWorld& world) {
   }
 }
 
-bool CardLayout::gapCrossingClear(const Eigen::Vector2d& p) const {
+bool CardLayout::gapCrossingClear(const Eigen::Vector2d& p) const { return crossingMargin(p, true) >= 0; }
+
+double CardLayout::crossingMargin(const Eigen::Vector2d& p, bool gap) const {
+  double m = gap ? 1e9 : materialDistance(p) - crossingRadius_;
   for (const Blocker& b : blockers_)
-    if (((p - b.box.centre).cwiseAbs() - b.box.half).cwiseMax(0.0).norm() < b.clearance) return false;
-  return true;
+    m = std::min(m, ((p - b.box.centre).cwiseAbs() - b.box.half).cwiseMax(0.0).norm() - b.clearance);
+  return m;
 }
 
 double CardLayout::materialDistance(const Eigen::Vector2d& p) const {

@@ -73,6 +73,9 @@ class CardLayout {
   int clearVoid(const Eigen::Vector2d& p) const;
   // Where the gap may cross the plane: anywhere clear of the blockers (the card fits the gap).
   bool gapCrossingClear(const Eigen::Vector2d& p) const;
+  // How far a crossing at p may move before it could touch what it must keep clear of (the
+  // material and the blockers; only the blockers for the gap's crossing); negative: already does.
+  double crossingMargin(const Eigen::Vector2d& p, bool gap) const;
   // Clearance a tube crossing the card plane needs from the material in that plane: tube radius
   // + planning clearance + the capsule chain's sagitta + a small band (kCrossingBand).
   double crossingRadius() const { return crossingRadius_; }

@@ -76,14 +76,23 @@ bool chordValid(const CardLayout& layout, const Eigen::Vector2d& centre, double 
 }
 
 bool chordMotionValid(const CardLayout& layout, const ChordPose& a, const ChordPose& b, ChordMode mode) {
+  // Conservative advancement: no crossing moves more than travel * dt for a step dt, so a step
+  // no longer than (the smaller crossing's margin) / travel cannot reach anything; at least one
+  // check per 0.5 mm of crossing travel as well.
   const double dTheta = std::remainder(b.theta - a.theta, 2 * M_PI);
-  const double travel = (b.centre - a.centre).norm() + layout.ring().centreRadius * std::abs(dTheta);
-  const int n = std::max(1, static_cast<int>(std::ceil(travel / 0.0005)));
-  for (int k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    if (!chordValid(layout, a.centre + t * (b.centre - a.centre), a.theta + t * dTheta, mode)) return false;
+  const double radius = layout.ring().centreRadius;
+  const double travel = (b.centre - a.centre).norm() + radius * std::abs(dTheta);
+  if (travel <= 0) return chordValid(layout, a.centre, a.theta, mode);
+  const double minStep = std::min(1.0, 0.0005 / travel);
+  for (double t = 0;;) {
+    const Eigen::Vector2d c = a.centre + t * (b.centre - a.centre);
+    const double th = a.theta + t * dTheta;
+    const Eigen::Vector2d d(std::cos(th), std::sin(th));
+    const double margin = std::min(layout.crossingMargin(c + radius * d, mode == ChordMode::GapAtP1),
+                                   layout.crossingMargin(c - radius * d, mode == ChordMode::GapAtP2));
+    if (margin < 0) return false;
+    if (t >= 1) return true;
+    t = std::min(1.0, t + std::max(minStep, margin / travel));
   }
-  return true;
 }
-
 }  // namespace tangle::planner

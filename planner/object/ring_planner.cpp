@@ -1,14 +1,15 @@
 #include "planner/object/ring_planner.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
-#include <climits>
 #include <cmath>
-#include <map>
-#include <queue>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
+
+#include "planner/object/card_layout.hpp"
+#include "planner/object/chord_pose.hpp"
+#include "planner/object/ring_query.hpp"
 
 namespace tangle::planner {
 
@@ -17,12 +18,24 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Samplers of the RunPlanner (grow and the query-time growth); docs/ring-planner.md.
+constexpr double kNearSigma = 0.03;   // Gaussian near an end: m in position, kNearSigma / R rad
+constexpr double kChordSigma = 0.01;  // chord samples: m of crossing travel about the end's chord pose
+constexpr double kChordShare = 0.5;   // query-time growth: share of chord samples ...
+constexpr double kNearShare = 0.25;   // ... of Gaussian ones near an end (the rest uniform)
+// Kept samples a query-time growth adds at least once the ends already share a component but the
+// search found that component's route blocked (edges invalid in this world).
+constexpr int kRegrowKept = 20;
 }  // namespace
+
+RingPlanner::~RingPlanner() = default;
 
 RingPlanner::RingPlanner(std::shared_ptr<const RingWorld> world, std::shared_ptr<Roadmap> roadmap,
                          RingPlannerParams params, std::uint64_t seed)
     : world_(std::move(world)), roadmap_(std::move(roadmap)), params_(params), rng_(seed) {
-  trustEdges_ = !roadmap_->geometry.empty() && roadmap_->geometry == validationKey() && !world_->hasExtraObstacles();
+  trustEdges_ = roadmap_->validated && !roadmap_->geometry.empty() && roadmap_->geometry == validationKey() &&
+                !world_->hasExtraObstacles();
 }
 
 std::string RingPlanner::validationKey() const {
@@ -32,7 +45,13 @@ std::string RingPlanner::validationKey() const {
 }
 
 void RingPlanner::stampGeometry() {
-  if (roadmap_->vertexCount() == 0) roadmap_->geometry = validationKey();
+  if (roadmap_->vertexCount() == 0) {
+    roadmap_->geometry = validationKey();
+    roadmap_->validated = true;
+  }
+  if (!roadmap_->validated)
+    throw std::invalid_argument("the roadmap's content does not match its validation hash (edited by hand, or an "
+                                "old file): re-check it with `tangle roadmap info FILE --verify --restamp`");
   if (roadmap_->geometry != validationKey())
     throw std::invalid_argument("the roadmap was grown on another geometry or resolution (" + roadmap_->geometry +
                                 "; this world: " + validationKey() + ")");
@@ -81,186 +100,161 @@ RingQueryResult RingPlanner::query(const sim::Pose& start, const sim::Pose& goal
   const auto t0 = Clock::now();
   const long checks0 = world_->checks();
   RingQueryResult res;
-  auto fail = [&](std::string why) {
+  auto done = [&](std::string phase, std::string why) {
+    res.failedPhase = std::move(phase);
     res.failure = std::move(why);
+    res.solved = res.failure.empty();
     res.seconds = since(t0);
     res.collisionChecks = world_->checks() - checks0;
+    if (grown_) res.grownRoadmap = grown_;
     return res;
   };
-  if (const auto c = world_->check(start); !c.valid) return fail("start pose in collision: " + world_->describe(c));
-  if (const auto c = world_->check(goal); !c.valid) return fail("goal pose in collision: " + world_->describe(c));
-  const double radius = world_->ringRadius();
+  if (const auto c = world_->check(start); !c.valid) return done("start", "start pose in collision: " + world_->describe(c));
+  if (const auto c = world_->check(goal); !c.valid) return done("goal", "goal pose in collision: " + world_->describe(c));
 
   // Direct motion first: free-space queries need no roadmap at all.
   if (interiorValid(start, goal)) {
     res.waypoints = {start, goal};
+    res.answeredBy = "direct motion";
   } else {
-    const int n = roadmap_->vertexCount();
-    if (n == 0) return fail("the roadmap is empty and start and goal do not see each other");
-    // The graph searched: roadmap vertices 0..n-1, the start S = n and the goal G = n + 1, each
-    // joined to its k nearest vertices by a candidate link. Links, like untrusted roadmap edges,
-    // are collision-checked only when a route needs them (LazyPRM-style): a query checks the
-    // one or two it uses, not all k.
-    const int S = n, G = n + 1;
-    auto pose = [&](int v) -> const sim::Pose& { return v == S ? start : v == G ? goal : roadmap_->vertex(v); };
-    struct Link {
-      int v;
-      double cost;
-      EdgeState state;
-    };
-    auto candidates = [&](const sim::Pose& end) {
-      std::vector<Link> out;
-      for (int v : roadmap_->nearest(end, params_.nearestK, radius))
-        out.push_back({v, ringTravel(end, roadmap_->vertex(v), radius), EdgeState::Unknown});
-      return out;
-    };
-    std::vector<Link> startLinks = candidates(start), goalLinks = candidates(goal);
-    // Any other motion between two graph nodes (a shortcut tried by the greedy pass), checked at
-    // most once per query even when the search is repeated.
-    std::map<std::pair<int, int>, EdgeState> tried{{{S, G}, EdgeState::Invalid}};  // the direct attempt
-    auto state = [&](int u, int v) -> EdgeState& {
-      if (u > v) std::swap(u, v);
-      if (u < n && (v == S || v == G)) {
-        for (Link& l : v == S ? startLinks : goalLinks)
-          if (l.v == u) return l.state;
-      } else if (v < n && roadmap_->hasEdge(u, v)) {
-        return edgeState(u, v);
-      }
-      return tried.try_emplace({u, v}, EdgeState::Unknown).first->second;
-    };
-    std::map<std::pair<int, int>, int> probed;  // bisection points already checked valid, per motion
-    // Checks the motion u-v (once; up to `upTo` points of its bisection order) and returns its state.
-    auto check = [&](int u, int v, int upTo = INT_MAX) {
-      EdgeState& s = state(u, v);  // no edgeState() call below, so the reference stays valid
-      if (s != EdgeState::Unknown) return s;
-      MotionCheck r = MotionCheck::Invalid;
-      if ((u >= n || vertexValid(u)) && (v >= n || vertexValid(v))) {
-        int& done = probed[{std::min(u, v), std::max(u, v)}];
-        r = checkRingMotionInterior(*world_, pose(u), pose(v), params_.resolution, done, upTo);
-        done = upTo;
-      }
-      if (r == MotionCheck::Unfinished) return s;
-      s = r == MotionCheck::Valid ? EdgeState::Valid : EdgeState::Invalid;
-      if (s == EdgeState::Invalid && u < n && v < n && roadmap_->hasEdge(u, v)) ++res.edgesInvalidated;
-      return s;
-    };
-    auto valid = [&](int u, int v) { return check(u, v) == EdgeState::Valid; };
-    auto allBlocked = [](const std::vector<Link>& links) {
-      return std::all_of(links.begin(), links.end(), [](const Link& l) { return l.state == EdgeState::Invalid; });
-    };
-
-    // Heuristic and edge costs, computed once per query however often the search is repeated.
-    std::vector<double> heuristic(n + 2, -1);
-    auto h = [&](int v) {
-      if (heuristic[v] < 0) heuristic[v] = v == G ? 0 : ringTravel(pose(v), goal, radius);
-      return heuristic[v];
-    };
-    std::vector<std::vector<double>> edgeCost(n);  // parallel to roadmap_->neighbours(u)
-    auto costs = [&](int u) -> const std::vector<double>& {
-      if (edgeCost[u].empty())
-        for (int v : roadmap_->neighbours(u)) edgeCost[u].push_back(ringTravel(pose(u), pose(v), radius));
-      return edgeCost[u];
-    };
-
-    for (;;) {
-      if (ptc) return fail("time limit reached during the roadmap search");
-      // A* (cost and heuristic ringTravel), skipping edges and links known blocked.
-      std::vector<double> goalCost(n, -1), g(n + 2, INFINITY);
-      for (const Link& l : goalLinks)
-        if (l.state != EdgeState::Invalid) goalCost[l.v] = l.cost;
-      std::vector<int> parent(n + 2, -1);
-      using Item = std::pair<double, int>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-      g[S] = 0;
-      open.emplace(h(S), S);
-      std::vector<char> closed(n + 2, 0);
-      auto relax = [&](int u, int v, double c) {
-        if (g[u] + c < g[v]) {
-          g[v] = g[u] + c;
-          parent[v] = u;
-          open.emplace(g[v] + h(v), v);
-        }
-      };
-      while (!open.empty()) {
-        const int u = open.top().second;
-        open.pop();
-        if (closed[u]) continue;
-        closed[u] = 1;
-        if (u == G) break;
-        if (u == S) {
-          for (const Link& l : startLinks)
-            if (l.state != EdgeState::Invalid) relax(S, l.v, l.cost);
-          continue;
-        }
-        if (goalCost[u] >= 0) relax(u, G, goalCost[u]);
-        const auto& next = roadmap_->neighbours(u);
-        const auto& cost = costs(u);
-        for (size_t e = 0; e < next.size(); ++e)
-          if (edgeState(u, next[e]) != EdgeState::Invalid) relax(u, next[e], cost[e]);
-      }
-      if (parent[G] < 0) {
-        const std::string k = std::to_string(params_.nearestK);
-        if (allBlocked(startLinks)) return fail("start cannot be connected to any of its " + k + " nearest roadmap vertices");
-        if (allBlocked(goalLinks)) return fail("goal cannot be connected to any of its " + k + " nearest roadmap vertices");
-        return fail("no path through the roadmap (" + std::to_string(res.edgesInvalidated) +
-                    " roadmap edges blocked in this world)");
-      }
-      std::vector<int> route{G};
-      while (route.back() != S) route.push_back(parent[route.back()]);
-      std::reverse(route.begin(), route.end());
-
-      // Probe the route's unknown segments first: a blocked one is usually found in a few checks,
-      // and finding it before the greedy pass saves the shortcuts a re-route would make useless.
-      bool blocked = false;
-      for (size_t i = 0; i + 1 < route.size() && !blocked; ++i) {
-        if (ptc) return fail("time limit reached while validating the route");
-        blocked = check(route[i], route[i + 1], params_.probeChecks) == EdgeState::Invalid;
-      }
-      if (blocked) continue;
-
-      // Greedy shortcut of the route, validating as it goes: from each node jump to the farthest
-      // later node it sees, among the jumps that gain at least shortcutMinGain. Only when there
-      // is none is the route's own next segment needed, and checked if unknown; a blocked one
-      // means: search again.
-      std::vector<double> along(route.size(), 0);  // route cost from S to each node
-      for (size_t i = 0; i + 1 < route.size(); ++i)
-        along[i + 1] = along[i] + ringTravel(pose(route[i]), pose(route[i + 1]), radius);
-      std::vector<int> kept{S};
-      for (size_t i = 0; i + 1 < route.size() && !blocked;) {
-        size_t next = 0;
-        // The gain of jumping from i to j never decreases with j (triangle inequality), so the
-        // scan from the far end stops at the first j below shortcutMinGain.
-        for (size_t j = route.size() - 1; j > i + 1; --j) {
-          if (ptc) return fail("time limit reached while validating the route");
-          if (along[j] - along[i] - ringTravel(pose(route[i]), pose(route[j]), radius) < params_.shortcutMinGain) break;
-          if (valid(route[i], route[j])) {
-            next = j;
-            break;
-          }
-        }
-        if (!next) {
-          if (ptc) return fail("time limit reached while validating the route");
-          if (!valid(route[i], route[i + 1])) {
-            blocked = true;
-            break;
-          }
-          next = i + 1;
-        }
-        kept.push_back(route[next]);
-        i = next;
-      }
-      if (blocked) continue;
-      res.roadmapPathEdges = static_cast<int>(route.size()) - 1;
-      for (int v : kept) res.waypoints.push_back(pose(v));
-      break;
+    for (int round = 0;; ++round) {
+      RoadmapQuery search(*this, start, goal, res);
+      const auto outcome = search.run(ptc);
+      if (outcome == RoadmapQuery::Outcome::Found) break;
+      if (outcome == RoadmapQuery::Outcome::TimeUp)
+        return done("roadmap search", std::string("time limit reached during the roadmap search") +
+                                          (res.grownVertices ? " (after query-time growth)" : ""));
+      const std::string why = roadmap_->vertexCount() == 0
+                                  ? "the roadmap is empty and start and goal do not see each other"
+                                  : search.whyNoRoute();
+      if (!params_.growAtQuery) return done("roadmap search", why);
+      if (!growForQuery(start, goal, search, round, ptc, res))
+        return done("query-time growth", why + "; query-time growth did not connect them within the time limit (" +
+                                             std::to_string(res.growthSamples) + " samples, +" +
+                                             std::to_string(res.grownVertices) + " vertices in " +
+                                             std::to_string(res.growthSeconds).substr(0, 5) + " s)");
     }
+    res.answeredBy = res.grownVertices ? "roadmap + query-time growth" : "roadmap";
   }
   res.waypoints = shortcut(withoutRepeats(std::move(res.waypoints)), ptc);
   res.path = densify(res.waypoints);
-  res.solved = true;
-  res.seconds = since(t0);
-  res.collisionChecks = world_->checks() - checks0;
-  return res;
+  return done("", "");
+}
+
+void RingPlanner::addCheckedEdge(int a, int b) {
+  if (roadmap_->addEdge(a, b) && !trustEdges_) edgeState(a, b) = EdgeState::Valid;
+}
+
+int RingPlanner::addCheckedVertex(const sim::Pose& p) {
+  const int v = roadmap_->addVertex(p);
+  if (!trustEdges_) {
+    vertexStates_.resize(roadmap_->vertexCount(), EdgeState::Unknown);
+    vertexStates_[v] = EdgeState::Valid;
+  }
+  return v;
+}
+
+bool RingPlanner::growForQuery(const sim::Pose& start, const sim::Pose& goal, const RoadmapQuery& search, int round,
+                               const ob::PlannerTerminationCondition& ptc, RingQueryResult& res) {
+  const auto t0 = Clock::now();
+  res.growthPlanner = "Algorithm 1 RunPlanner on a copy of the roadmap: chord samples near the ends (their spin, the "
+                      "gap at a crossing, or any), Gaussian near the ends, uniform; visibility rule";
+  if (!grown_) {
+    // The planner's roadmap (maybe shared with other planners, or a shipped file) is never
+    // changed: the query grows its own copy, which keeps the source's trust.
+    grown_ = std::make_shared<Roadmap>(*roadmap_);
+    grown_->validated = roadmap_->validated && trustEdges_;
+    roadmap_ = grown_;
+  }
+  const int v0 = roadmap_->vertexCount(), e0 = roadmap_->edgeCount();
+  // Round 0: the ends become vertices, linked by what the search found valid and, checked now,
+  // by the links it never needed to try. An end equal to a vertex is that vertex.
+  auto endVertex = [&](const sim::Pose& end, bool isStart) {
+    const auto near = roadmap_->nearest(end, 1, world_->ringRadius());
+    if (!near.empty() && ringTravel(end, roadmap_->vertex(near[0]), world_->ringRadius()) < 1e-12) return near[0];
+    const int v = addCheckedVertex(end);
+    for (int u : search.linksWithState(isStart, EdgeState::Valid)) addCheckedEdge(v, u);
+    for (int u : search.linksWithState(isStart, EdgeState::Unknown)) {
+      if (ptc) break;
+      if (vertexValid(u) && interiorValid(end, roadmap_->vertex(u))) addCheckedEdge(v, u);
+    }
+    return v;
+  };
+  if (round == 0) {
+    growStart_ = endVertex(start, true);
+    growGoal_ = endVertex(goal, false);
+  }
+  // The first samples are the ends' own chord poses (straightened), then the mixture.
+  int drawn = 0;
+  auto sampler = [&] { return sampleForQuery(start, goal, drawn++); };
+  int kept = 0;
+  res.growthSamples += sampleUntilJoined(growStart_, growGoal_, sampler, round == 0 ? 0 : kRegrowKept, ptc, &kept);
+  res.grownVertices += roadmap_->vertexCount() - v0;
+  res.grownEdges += roadmap_->edgeCount() - e0;
+  res.growthSeconds += since(t0);
+  return roadmap_->component(growStart_) == roadmap_->component(growGoal_) && !ptc;
+}
+
+template <class Sampler>
+int RingPlanner::sampleUntilJoined(int s, int g, Sampler&& sampler, int enough, const ob::PlannerTerminationCondition& ptc,
+                                   int* kept) {
+  const double radius = world_->ringRadius();
+  int drawn = 0;
+  *kept = 0;
+  while (!ptc && (roadmap_->component(s) != roadmap_->component(g) || *kept < enough)) {
+    const sim::Pose q = sampler();
+    ++drawn;
+    if (!world_->isValid(q)) continue;
+    std::vector<int> linked;
+    std::set<int> comps;
+    for (int v : roadmap_->nearest(q, params_.nearestK, radius)) {
+      if (ringTravel(q, roadmap_->vertex(v), radius) > params_.maxEdgeTravel) break;
+      if (comps.count(roadmap_->component(v))) continue;  // one link per component is enough
+      if (vertexValid(v) && interiorValid(q, roadmap_->vertex(v))) {
+        linked.push_back(v);
+        comps.insert(roadmap_->component(v));
+      }
+    }
+    if (comps.size() == 1) continue;  // adds nothing a vertex already gives
+    const int v = addCheckedVertex(q);
+    for (int u : linked) addCheckedEdge(v, u);
+    ++*kept;
+  }
+  return drawn;
+}
+
+sim::Pose RingPlanner::sampleForQuery(const sim::Pose& start, const sim::Pose& goal, int index) {
+  if (!layoutTried_) {
+    layoutTried_ = true;
+    try {
+      layout_ = std::make_unique<CardLayout>(*world_);
+    } catch (const std::exception&) {
+      // A card the plane view cannot read (not made of boxes): no chord samples, the rest works.
+    }
+  }
+  std::uniform_real_distribution<double> u(0, 1);
+  // The ends' own chord poses first: the straightened ring, often one straight motion away.
+  if (layout_ && index < 2)
+    if (const auto c = projectToChord(index == 0 ? start : goal, layout_->ring())) return liftChord(*c, layout_->ring());
+  const sim::Pose& end = u(rng_) < 0.5 ? start : goal;
+  const double kind = u(rng_);
+  if (layout_ && kind < kChordShare) {
+    if (const auto c0 = projectToChord(end, layout_->ring())) {
+      std::normal_distribution<double> n(0, 1);
+      for (int attempt = 0; attempt < 10; ++attempt) {
+        ChordPose c = *c0;
+        c.centre += kChordSigma * Eigen::Vector2d(n(rng_), n(rng_));
+        c.theta += kChordSigma / layout_->ring().centreRadius * n(rng_);
+        const double spin = u(rng_);
+        // A third keep the end's spin, a third put the gap at a crossing (the doors), a third any.
+        if (spin >= 1.0 / 3 && spin < 2.0 / 3) c.spin = spin < 0.5 ? 0.0 : M_PI;
+        else if (spin >= 2.0 / 3) c.spin = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng_);
+        if (chordValid(*layout_, c.centre, c.theta, chordModeOfSpin(c.spin))) return liftChord(c, layout_->ring());
+      }
+    }
+  }
+  if (kind < kChordShare + kNearShare) return sampleNear(end, kNearSigma);
+  return sampleUniform();
 }
 
 std::vector<sim::Pose> RingPlanner::withoutRepeats(std::vector<sim::Pose> w) const {
@@ -390,27 +384,12 @@ GrowReport RingPlanner::grow(const sim::Pose& start, const sim::Pose& goal, cons
   if (motionValid(start, goal)) roadmap_->addEdge(s, g);
 
   // RunPlanner: sample (half near the pair, half uniformly) until start and goal share a
-  // component. A sample is kept only if it links two components or starts a new one near the
+  // component, keeping a sample only if it links two components or starts a new one near the
   // pair (visibility-PRM rule), so the roadmap stays small.
-  const double radius = world_->ringRadius();
   std::bernoulli_distribution nearPair(0.5), pickStart(0.5);
-  while (roadmap_->component(s) != roadmap_->component(g) && !ptc) {
-    const sim::Pose q = nearPair(rng_) ? sampleNear(pickStart(rng_) ? start : goal, 0.03) : sampleUniform();
-    if (!world_->isValid(q)) continue;
-    std::vector<int> linked;
-    std::set<int> comps;
-    for (int v : roadmap_->nearest(q, params_.nearestK, radius)) {
-      if (ringTravel(q, roadmap_->vertex(v), radius) > params_.maxEdgeTravel) break;
-      if (comps.count(roadmap_->component(v))) continue;  // one link per component is enough
-      if (motionValid(q, roadmap_->vertex(v))) {
-        linked.push_back(v);
-        comps.insert(roadmap_->component(v));
-      }
-    }
-    if (comps.size() == 1) continue;  // adds nothing a vertex already gives
-    const int v = roadmap_->addVertex(q);
-    for (int u : linked) roadmap_->addEdge(v, u);
-  }
+  auto sampler = [&] { return nearPair(rng_) ? sampleNear(pickStart(rng_) ? start : goal, kNearSigma) : sampleUniform(); };
+  int kept = 0;
+  sampleUntilJoined(s, g, sampler, 0, ptc, &kept);
   rep.addedVertices = roadmap_->vertexCount() - v0;
   rep.addedEdges = roadmap_->edgeCount() - e0;
   rep.connected = roadmap_->component(s) == roadmap_->component(g);

@@ -46,6 +46,36 @@ bool topologyMatches(Problem p, const std::array<int, 2>& a, const std::array<in
   return say("unknown problem");
 }
 
+std::string ringPathProblem(const RingWorld& world, Problem problem, const sim::Pose& start, const sim::Pose& goal,
+                            const std::vector<sim::Pose>& path, double step, double angle) {
+  if (path.size() < 2) return "fewer than 2 poses";
+  auto same = [](const sim::Pose& a, const sim::Pose& b) {
+    return (a.p - b.p).norm() < 1e-9 && sim::angleBetween(a.q, b.q) < 1e-7;  // acos near 1: ~1e-8 of rounding
+  };
+  if (!same(path.front(), start)) return "does not start at the start";
+  if (!same(path.back(), goal)) return "does not end at the goal";
+  sim::CollisionChecker checker(world.model());
+  std::vector<double> q(world.model()->qpos0, world.model()->qpos0 + world.model()->nq);
+  const double radius = world.ringRadius();
+  auto collides = [&](const sim::Pose& p) {
+    world.puzzle().setRingPose(q, world.cardPose() * p);
+    return !checker.isValid(q);
+  };
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const sim::Pose &a = path[i], &b = path[i + 1];
+    const double turn = sim::angleBetween(a.q, b.q);
+    if ((a.p - b.p).norm() + radius * turn > step + 1e-9 || turn > angle + 1e-9)
+      return "poses " + std::to_string(i) + " and " + std::to_string(i + 1) + " too far apart";
+    for (int k = 0; k < 8; ++k)
+      if (collides({a.p + (k / 8.0) * (b.p - a.p), a.q.slerp(k / 8.0, b.q).normalized()}))
+        return "collision near pose " + std::to_string(i);
+  }
+  if (collides(path.back())) return "collision at the goal";
+  std::string why;
+  if (!topologyMatches(problem, world.linking(path.front()), world.linking(path.back()), &why)) return why;
+  return "";
+}
+
 void checkScenarioPoses(const Scenario& s, const RingWorld& world) {
   for (const auto& [pose, field] : {std::pair{&s.ringStart, "ring.start"}, std::pair{&s.ringGoal, "ring.goal"}})
     if (const auto c = world.check(*pose); !c.valid) throw InputError(s.path, field, "in collision: " + world.describe(c));

@@ -18,4 +18,12 @@ void checkScenarioPoses(const Scenario& s, const RingWorld& world);
 bool topologyMatches(Problem p, const std::array<int, 2>& start, const std::array<int, 2>& goal,
                      std::string* why);
 
+// Re-checks a densified card-frame ring path without the planner's motion checks: its ends are
+// `start` and `goal`, consecutive poses are at most `step` of ring travel and `angle` apart, and
+// every pose and 7 points between each pair are collision-free (zero clearance, a plain
+// sim::CollisionChecker on the world's model); the ends have the problem's topology. Returns ""
+// or what is wrong.
+std::string ringPathProblem(const RingWorld& world, Problem problem, const sim::Pose& start, const sim::Pose& goal,
+                            const std::vector<sim::Pose>& path, double step = 0.001, double angle = 0.01);
+
 }  // namespace tangle::planner

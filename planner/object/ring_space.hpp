@@ -32,6 +32,9 @@ struct RingPlannerParams {
   // (a link, or an untrusted roadmap edge) gets this many points of its bisection-order check:
   // a blocked one is usually caught here, before work that its re-route would waste.
   int probeChecks = 8;
+  // When the straight links cannot join start and goal through the roadmap, grow a copy of it at
+  // query time (Algorithm 1's RunPlanner) within the time left; false: fail at once, as before.
+  bool growAtQuery = true;
   double densifyStep = 0.001;         // output path: ring point travel per pose (m) ...
   double densifyAngle = 0.01;         // ... and rotation per pose (rad)
 };

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -75,6 +77,45 @@ std::vector<int> Roadmap::nearest(const sim::Pose& pose, int count, double radiu
   return out;
 }
 
+std::string Roadmap::contentHash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto byte = [&](unsigned char c) {
+    h ^= c;
+    h *= 1099511628211ull;
+  };
+  auto word = [&](std::uint64_t x) {
+    for (int i = 0; i < 8; ++i) byte(static_cast<unsigned char>(x >> (8 * i)));
+  };
+  for (char c : geometry) byte(static_cast<unsigned char>(c));
+  word(static_cast<std::uint64_t>(vertices_.size()));
+  for (const auto& v : vertices_)
+    for (double x : v.toArray7()) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      word(bits);
+    }
+  word(static_cast<std::uint64_t>(edges_.size()));
+  for (const auto& e : edges_) {
+    word(static_cast<std::uint64_t>(e.a));
+    word(static_cast<std::uint64_t>(e.b));
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+Roadmap Roadmap::subgraph(const std::vector<int>& keep) const {
+  Roadmap r;
+  r.notes = notes;
+  r.geometry = geometry;
+  r.validated = validated;
+  std::vector<int> index(vertices_.size(), -1);
+  for (int v : keep) index[v] = r.addVertex(vertices_[v]);
+  for (const auto& e : edges_)
+    if (index[e.a] >= 0 && index[e.b] >= 0) r.addEdge(index[e.a], index[e.b]);
+  return r;
+}
+
 namespace {
 
 constexpr const char* kFormat = "tangle-ring-roadmap";
@@ -107,6 +148,9 @@ void Roadmap::save(const std::string& path) const {
     out << "# Ring roadmap for tangle; format in docs/roadmap-format.md.\n"
         << "format: " << kFormat << "\nversion: " << kVersion << "\nframe: card\n"
         << "geometry: \"" << geometry << "\"\n";
+    // The hash vouches for the content only when it is what was validated (never re-stamp an
+    // edited roadmap just by saving it).
+    if (validated && !geometry.empty()) out << "content_hash: \"" << contentHash() << "\"\n";
     out << "notes:" << (notes.empty() ? " []\n" : "\n");
     for (const auto& n : notes) out << "  - " << YAML::Node(n) << "\n";
     out << "vertex_count: " << vertexCount() << "\nedge_count: " << edgeCount() << "\n";
@@ -199,6 +243,8 @@ Roadmap Roadmap::load(const std::string& path) {
       throw InputError(path, field, "duplicate edge");
   }
   count("edge_count", r.edgeCount());
+  if (root["content_hash"]) r.storedHash = scalarAs<std::string>(path, root["content_hash"], "content_hash", "a string");
+  r.validated = !r.storedHash.empty() && r.storedHash == r.contentHash();
   if (!root["end"]) throw InputError(path, "end", "missing (the file is truncated?)");
   if (!scalarAs<bool>(path, root["end"], "end", "true")) throw InputError(path, "end", "must be true");
   return r;

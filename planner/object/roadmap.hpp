@@ -57,8 +57,20 @@ class Roadmap {
 
   // Free-form provenance lines kept in the file (how the roadmap was grown).
   std::vector<std::string> notes;
-  // sim::Puzzle::geometryFingerprint of the model the edges were validated on ("" = unknown).
+  // The validation key the edges were checked against (RingPlanner::validationKey: the puzzle's
+  // geometry fingerprint, clearance and resolution; "" = unknown).
   std::string geometry;
+  // True when every vertex and edge is what was validated against `geometry`: built in this
+  // process by the planner, or loaded from a file whose content_hash matches its content. A file
+  // without the hash, or edited since (a moved vertex, an added edge), loads with false, and a
+  // query then re-checks what it uses (docs/roadmap-format.md).
+  bool validated = true;
+  std::string storedHash;  // the content_hash a loaded file had ("" none)
+  // FNV-1a (64 bit, hex) of the validation key, every vertex's seven doubles (bit patterns) and
+  // every edge, in order: what `content_hash` stores.
+  std::string contentHash() const;
+  // Copies the vertices `keep` (in that order) and the edges between them.
+  Roadmap subgraph(const std::vector<int>& keep) const;
 
  private:
   std::vector<sim::Pose> vertices_;
