@@ -67,7 +67,8 @@ double pathTravel(const std::vector<sim::Pose>& w, double radius) {
 }
 
 // Our planner alone, `runs` seeds x `reps` repetitions per problem; one Markdown row each.
-std::string roadmapOnly(const std::vector<std::string>& problems, int runs, int reps, std::uint64_t seed) {
+std::string roadmapOnly(const std::vector<std::string>& problems, int runs, int reps, std::uint64_t seed,
+                        const std::string& roadmapFile) {
   std::ostringstream t;
   t << "| problem | queries | solved | median ms | min ms | max ms | median CPU ms | median checks | median path travel (m) | median poses |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -75,7 +76,7 @@ std::string roadmapOnly(const std::vector<std::string>& problems, int runs, int 
     const Scenario s = loadScenario(sim::sourcePath("scenarios/" + name + ".yaml"));
     auto world = makeRingWorld(s);
     checkScenarioPoses(s, *world);
-    auto roadmap = std::make_shared<Roadmap>(Roadmap::load(s.roadmap));
+    auto roadmap = std::make_shared<Roadmap>(Roadmap::load(roadmapFile.empty() ? s.roadmap : roadmapFile));
     RingPlannerParams params;
     params.resolution = s.resolution;
     std::vector<double> ms, cpu, checks, travel, poses;
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--instances", instances, "with --families: instances per family")->check(CLI::PositiveNumber);
   app.add_option("--model", model, "with --families: object-only model");
-  app.add_option("--roadmap", roadmapFile, "with --families: roadmap file");
+  auto* roadmapOpt = app.add_option("--roadmap", roadmapFile, "with --families or --roadmap-only: roadmap file (default: the shipped one / the scenario's)");
   app.add_flag("--roadmap-only", roadmapOnlyMode, "only our roadmap planner's query times (no baselines)");
   app.add_option("--reps", reps, "with --roadmap-only: repetitions of each seed")->check(CLI::PositiveNumber);
   app.add_option("--runs", runs, "runs (seeds) per cell")->check(CLI::PositiveNumber);
@@ -202,6 +203,7 @@ int main(int argc, char** argv) {
     for (const auto& s : samplers)
       if (std::find(baselineSamplers().begin(), baselineSamplers().end(), s) == baselineSamplers().end())
         throw InputError("command line", "--samplers", "unknown sampler '" + s + "'");
+    const bool roadmapGiven = roadmapOpt->count() > 0;
     if (!familyNames.empty()) {
       const std::string table = families(familyNames, instances, model, roadmapFile, limit, seed);
       std::fputs(table.c_str(), stdout);
@@ -213,7 +215,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (roadmapOnlyMode) {
-      const std::string table = roadmapOnly(problems, runs, reps, seed);
+      const std::string table = roadmapOnly(problems, runs, reps, seed, roadmapGiven ? roadmapFile : "");
       std::fputs(table.c_str(), stdout);
       if (!out.empty()) {
         std::ofstream f(out);

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <random>
@@ -186,21 +184,6 @@ class AutoBuilder {
       ++rep_.planeSamples;
     }
     rep_.planeNodes = static_cast<int>(plane.nodes().size());
-    if (std::getenv("TANGLE_AUTO_DEBUG")) {
-      std::map<int, std::vector<int>> comps;
-      for (size_t n = 0; n < plane.nodes().size(); ++n)
-        for (int l = 0; l < 3; ++l)
-          if (plane.nodes()[n].in[l]) comps[plane.component(static_cast<int>(n), l)].push_back(static_cast<int>(3 * n + l));
-      for (const auto& [c, ls] : comps) {
-        std::fprintf(stderr, "plane component %d: %zu layer-nodes:", c, ls.size());
-        for (int x : ls) {
-          const auto& q = plane.nodes()[x / 3].q;
-          const auto v = chordVoids(layout_, q.centre, q.theta);
-          std::fprintf(stderr, " [%d L%d %d/%d]", x / 3, x % 3, v.p1, v.p2);
-        }
-        std::fprintf(stderr, "\n");
-      }
-    }
     rep_.planeEdges = static_cast<int>(plane.edges().size());
   }
 
@@ -325,7 +308,9 @@ class AutoBuilder {
       for (int i = 0; i < o_.freePoses * weights[r] / total && !ptc_; ++i) {
         const auto p = sampler_.sampleFree(regions[r].first, regions[r].second, rng_, 200);
         if (!p) continue;
-        planner.addVertex(*p);
+        int linked = 0;
+        const int v = planner.addVertex(*p, &linked);
+        if (linked == 0) isolatedFree_.insert(v);  // sees nothing: dropped at the end, not grown
         ++rep_.freeVertices;
       }
   }
@@ -340,7 +325,7 @@ class AutoBuilder {
         if (vs.size() > comps[main].size()) main = c;
       std::vector<std::vector<int>> others;
       for (const auto& [c, vs] : comps)
-        if (c != main) others.push_back(vs);
+        if (c != main && !(vs.size() == 1 && isolatedFree_.count(vs.front()))) others.push_back(vs);
       std::sort(others.begin(), others.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
       for (const auto& vs : others) {
         if (ptc_) break;
@@ -373,13 +358,10 @@ class AutoBuilder {
     for (auto [c, n] : size)
       if (n > best) best = n, main = c;
     if (size.size() <= 1) return;
-    Roadmap kept;
-    kept.geometry = r.geometry;
-    std::vector<int> index(r.vertexCount(), -1);
+    std::vector<int> keep;
     for (int v = 0; v < r.vertexCount(); ++v)
-      if (r.component(v) == main) index[v] = kept.addVertex(r.vertex(v));
-    for (const auto& e : r.edges())
-      if (index[e.a] >= 0 && index[e.b] >= 0) kept.addEdge(index[e.a], index[e.b]);
+      if (r.component(v) == main) keep.push_back(v);
+    Roadmap kept = r.subgraph(keep);
     rep_.droppedVertices = r.vertexCount() - kept.vertexCount();
     r = std::move(kept);
   }
@@ -393,6 +375,7 @@ class AutoBuilder {
   AutoRoadmapReport& rep_;
   std::mt19937_64 rng_;
   std::vector<std::vector<int>> vertexOf_;
+  std::set<int> isolatedFree_;
 };
 
 }  // namespace
