@@ -127,8 +127,8 @@ void autoBuild(const RoadmapArgs& a) {
   r.notes.push_back("tangle roadmap auto " + a.model + " --seed " + std::to_string(a.seed));
   r.notes.push_back("hook sites: " + sites);
   std::printf("hook sites (%zu): %s\n", rep.sites.size(), sites.c_str());
-  std::printf("plane roadmap: %d chord poses kept of %d, %d plane edges\n", rep.planeNodes, rep.planeSamples,
-              rep.planeEdges);
+  std::printf("plane roadmap: %d doors; %d chord poses kept of %d, %d plane edges\n", rep.doors, rep.planeNodes,
+              rep.planeSamples, rep.planeEdges);
   std::printf("lifted: %d vertices, %d edges (MuJoCo refused %d vertices, %d edges); %d exits, %d free poses\n",
               rep.liftedVertices, rep.liftedEdges, rep.rejectedVertices, rep.rejectedEdges, rep.exitVertices,
               rep.freeVertices);

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Regrows the shipped ring roadmap (scenarios/roadmaps/ring_card.yaml) with the human-in-the-loop
-# tools, exactly as it was grown. Poses are in the card frame (x width, y up, z normal); rotation
-# "ROT" composes rotations about the card axes left to right, in degrees (docs/ring-planner.md).
+# Regrows the paper's mode of the ring roadmap (scenarios/roadmaps/ring_card_paper.yaml) with the
+# human-in-the-loop tools, as it was grown: 50 typed poses and 3 GrowRoadmap pairs (Algorithm 1).
+# The shipped default, scenarios/roadmaps/ring_card.yaml, is built from the geometry alone:
+#   tangle roadmap auto models/puzzle/ring_card.xml --out scenarios/roadmaps/ring_card.yaml --seed 1
+# Poses are in the card frame (x width, y up, z normal); rotation "ROT" composes rotations about
+# the card axes left to right, in degrees (docs/ring-planner.md). The grow steps are time-limited,
+# so a regrown file can differ from the committed one in its free-space samples.
 # Usage: scripts/grow_roadmap.sh [TANGLE_BINARY] [OUT.yaml]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tangle=${1:-build/bin/tangle}
-out=${2:-scenarios/roadmaps/ring_card.yaml}
+out=${2:-scenarios/roadmaps/ring_card_paper.yaml}
 rm -f "$out"
 "$tangle" roadmap init "$out"
 add() { "$tangle" roadmap add "$out" "$1"; }

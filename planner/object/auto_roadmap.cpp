@@ -16,6 +16,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The canonical doors (AutoBuilder::findDoor): search step of P1 along a slide (m), how far P1
+// goes on once it is clear of the bar (m), and the plane poses' spacing along a swing (rad).
+constexpr double kDoorStep = 0.001;
+constexpr double kDoorBeyond = 0.003;
+constexpr double kDoorSwingStep = 5 * M_PI / 180;
+
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Layers of a chord pose: 0 = the gap away from the card (any spin; needs both crossings clear),
@@ -37,11 +43,13 @@ class PlaneRoadmap {
  public:
   PlaneRoadmap(const CardLayout& layout, const AutoRoadmapOptions& o) : layout_(layout), o_(o) {}
 
-  // Returns true if the pose was kept.
-  bool add(const ChordPose& q, bool forced) {
+  // Returns the kept pose's index, or -1.
+  int add(const ChordPose& q, bool forced) {
     PlaneNode n{q, {}};
     for (int l = 0; l < 3; ++l) n.in[l] = chordValid(layout_, q.centre, q.theta, kLayerMode[l]);
-    if (!n.in[0] && !n.in[1] && !n.in[2]) return false;
+    if (!n.in[0] && !n.in[1] && !n.in[2]) return -1;
+    for (const PlaneNode& m : nodes_)
+      if (distance(q, m.q) < 1e-12) return -1;  // already there (e.g. a door's first pose)
     // Plane edges to what this pose sees, per layer (a hooked edge serves all three layers).
     std::vector<PlaneEdge> seen;
     std::set<int> hookedSeen;
@@ -57,7 +65,7 @@ class PlaneRoadmap {
     }
     std::map<int, int> components;  // component root -> first (nearest) edge into it
     for (size_t i = 0; i < seen.size(); ++i) components.emplace(uf_.find(3 * seen[i].b + seen[i].layer), static_cast<int>(i));
-    if (!forced && components.size() == 1) return false;  // adds nothing a kept pose does not give
+    if (!forced && components.size() == 1) return -1;  // adds nothing a kept pose does not give
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back(n);
     for (int l = 0; l < 3; ++l) uf_.add();
@@ -75,7 +83,7 @@ class PlaneRoadmap {
       for (int l = 0; l < 3; ++l)
         if (e.layer == 0 ? nodes_[e.b].in[l] && n.in[l] : l == e.layer) uf_.unite(3 * id + l, 3 * e.b + l);
     }
-    return true;
+    return id;
   }
 
   const std::vector<PlaneNode>& nodes() const { return nodes_; }
@@ -142,11 +150,13 @@ class AutoBuilder {
 
  private:
   void buildPlane(PlaneRoadmap& plane) {
-    // Coverage first: chord poses at every hook site, kept whatever they see.
+    addDoors(plane);
+    // Coverage: chord poses at every hook site, kept whatever they see.
     for (const HookSite& site : sampler_.sites())
       for (int k = 0; k < o_.siteCoverage; ++k) {
         std::optional<ChordPose> c = k == 0 ? std::optional<ChordPose>(site.representative) : drawAt(site);
         if (c) plane.add(*c, true);
+
       }
     // Exits: both crossings outside, close to the card, nothing between them.
     {
@@ -160,7 +170,7 @@ class AutoBuilder {
         q.theta = angle(rng_);
         q.centre = p1 - radius * q.direction();
         if (layout_.clearVoid(p1) != 0 || layout_.materialDistance(p1) > rho + 0.03 || !canExit(q)) continue;
-        kept += plane.add(q, true);
+        kept += plane.add(q, true) >= 0;
       }
     }
     // Then the visibility rule: half with P1 in a hole (where the narrow cells are), half with
@@ -185,6 +195,83 @@ class AutoBuilder {
     }
     rep_.planeNodes = static_cast<int>(plane.nodes().size());
     rep_.planeEdges = static_cast<int>(plane.edges().size());
+  }
+
+  // The canonical doors of every site, kept in order (a human's key poses, found by the plane):
+  // from the site's representative chord pose with the gap at P1, P1 leaves its hole across the
+  // nearest bar — by sliding the whole chord along an axis or away from P2, or by swinging about
+  // P2 (which must stay in its hole) — whichever moves P1 least. For a site between two holes
+  // the door of either crossing.
+  void addDoors(PlaneRoadmap& plane) {
+    for (const HookSite& site : sampler_.sites()) {
+      std::vector<ChordPose> from{site.representative};
+      if (site.other > 0) {  // the same ring named from its other crossing
+        ChordPose swapped = site.representative;
+        swapped.theta += M_PI;
+        from.push_back(swapped);
+      }
+      for (const ChordPose& q0 : from) {
+        const std::vector<ChordPose> door = findDoor(q0);
+        for (const ChordPose& q : door) plane.add(q, true);
+        if (!door.empty()) doorEnds_.insert(nodeAt(plane, door.back()));
+        rep_.doors += !door.empty();
+      }
+    }
+  }
+
+  static int nodeAt(const PlaneRoadmap& plane, const ChordPose& q) {
+    for (size_t n = 0; n < plane.nodes().size(); ++n)
+      if ((plane.nodes()[n].q.centre - q.centre).norm() < 1e-12 && plane.nodes()[n].q.theta == q.theta) return static_cast<int>(n);
+    return -1;
+  }
+
+  std::vector<ChordPose> findDoor(const ChordPose& q0) const {
+    const double radius = layout_.ring().centreRadius;
+    const int hole = chordVoids(layout_, q0.centre, q0.theta).p1;
+    auto out = [&](const ChordPose& q) {
+      const int v = chordVoids(layout_, q.centre, q.theta).p1;
+      return v >= 0 && v != hole && chordValid(layout_, q.centre, q.theta, ChordMode::Hooked);
+    };
+    std::vector<ChordPose> best;
+    double bestTravel = 1e18;
+    // Slides: the chord translates, P1 moves t along u.
+    const Eigen::Vector2d dirs[] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, q0.direction()};
+    for (const Eigen::Vector2d& u : dirs)
+      for (double t = kDoorStep; t < 2 * radius && t < bestTravel; t += kDoorStep) {
+        ChordPose q = q0;
+        q.centre += t * u;
+        if (!chordValid(layout_, q.centre, q.theta, ChordMode::GapAtP1)) break;  // P2 hit something
+        if (!out(q)) continue;
+        q.centre += kDoorBeyond * u;
+        if (!out(q) || !chordMotionValid(layout_, q0, q, ChordMode::GapAtP1)) break;
+        best = {q0, q};
+        bestTravel = t;
+        break;
+      }
+    // Swings about P2: P1 moves on a circle of radius 2R; plane poses every kDoorSwingStep.
+    const Eigen::Vector2d p2 = q0.p2(radius);
+    for (int sense : {1, -1}) {
+      std::vector<ChordPose> arc{q0};
+      for (double phi = kDoorSwingStep / 8; phi < M_PI && 2 * radius * phi < bestTravel; phi += kDoorSwingStep / 8) {
+        ChordPose q = q0;
+        q.theta = q0.theta + sense * phi;
+        q.centre = p2 + radius * q.direction();
+        if (arc.size() * kDoorSwingStep <= phi + 1e-9) arc.push_back(q);
+        if (!out(q)) continue;
+        q.theta += sense * kDoorBeyond / (2 * radius);
+        q.centre = p2 + radius * q.direction();
+        if (!out(q)) break;
+        arc.push_back(q);
+        bool ok = true;
+        for (size_t i = 0; i + 1 < arc.size() && ok; ++i) ok = chordMotionValid(layout_, arc[i], arc[i + 1], ChordMode::GapAtP1);
+        if (ok) {
+          best = arc;
+          bestTravel = 2 * radius * phi;
+        }
+        break;
+      }
+    }
+    return best;
   }
 
   // Both crossings outside and nothing between them: the ring can leave the plane along its normal.
@@ -269,16 +356,19 @@ class AutoBuilder {
   // card plane along its normal: the ring's cut with the plane shrinks along the chord.
   void addExits(const PlaneRoadmap& plane, Build& b) {
     const double off = layout_.ring().boundRadius + layout_.halfThickness() + layout_.clearance() + 0.005;
-    const int quarter = o_.spins / 4;  // spin pi/2: the gap toward +z
     for (size_t n = 0; n < plane.nodes().size() && !ptc_; ++n) {
       const PlaneNode& node = plane.nodes()[n];
       if (!node.in[0] || !canExit(node.q)) continue;
+      // At every spin where a door ends (the ring arrives with its gap at the crossing it just
+      // passed), with the gap toward +z elsewhere.
+      const bool door = doorEnds_.count(static_cast<int>(n)) > 0;
+      for (int k = door ? 0 : o_.spins / 4; k < (door ? o_.spins : o_.spins / 4 + 1); ++k)
       for (int s = 0; s < 2; ++s) {
-        const int from = slots(static_cast<int>(n))[slot(quarter, s)];
+        const int from = slots(static_cast<int>(n))[slot(k, s)];
         if (from < 0) continue;
         for (double side : {-1.0, 1.0}) {
           ChordPose q = node.q;
-          q.spin = spinAt(quarter);
+          q.spin = spinAt(k);
           q.sign = s == 0 ? 1 : -1;
           const sim::Pose p = liftChord(q, layout_.ring(), side * off);
           if (!world_->isValid(p) || !motionOk(b.poses[from], p)) continue;
@@ -376,6 +466,7 @@ class AutoBuilder {
   std::mt19937_64 rng_;
   std::vector<std::vector<int>> vertexOf_;
   std::set<int> isolatedFree_;
+  std::set<int> doorEnds_;  // plane poses where a door ends
 };
 
 }  // namespace
@@ -386,6 +477,7 @@ AutoRoadmapReport buildAutoRoadmap(std::shared_ptr<const RingWorld> world, const
   const auto t0 = Clock::now();
   AutoRoadmapReport rep;
   if (out.vertexCount() != 0) throw std::invalid_argument("buildAutoRoadmap: the roadmap must be empty");
+  if (options.spins < 4 || options.spins % 4) throw std::invalid_argument("buildAutoRoadmap: spins must be a multiple of 4");
   AutoBuilder(std::move(world), params, options, ptc, rep).run(out);
   rep.vertices = out.vertexCount();
   rep.edges = out.edgeCount();

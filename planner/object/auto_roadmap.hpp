@@ -29,15 +29,18 @@ struct AutoRoadmapOptions {
   // they see: from them the ring leaves the card plane along its normal (to both sides).
   int exitCoverage = 16;
   // Spins of the gap each hooked chord pose is lifted at, evenly around the ring (0 and pi, the
-  // gap at a crossing, always among them): a hooked ring spins freely about its axis.
-  int spins = 8;
-  int freePoses = 48;               // free ring poses around the card (front, behind, above, beside)
+  // gap at a crossing, always among them; a multiple of 4): a hooked ring spins freely about its
+  // axis. 4 (every 90 deg) covered random hooked starts as well as 6 or 8 in bench_ring
+  // --families, with roadmaps of 716 / 996 / 1275 vertices and faster covered queries.
+  int spins = 4;
+  int freePoses = 96;               // free ring poses around the card (front, behind, above, beside)
   int growIterations = 3000;        // samples per GrowRoadmap pair joining two components
   int growRounds = 3;               // passes over the remaining components
 };
 
 struct AutoRoadmapReport {
   std::vector<std::string> sites;   // the hook sites found (HookSite::name)
+  int doors = 0;                    // canonical doors found (AutoBuilder: one per site crossing)
   int planeSamples = 0, planeNodes = 0, planeEdges = 0;
   int liftedVertices = 0, liftedEdges = 0;     // kept after the MuJoCo check
   int rejectedVertices = 0, rejectedEdges = 0;  // plane-valid but refused by MuJoCo
