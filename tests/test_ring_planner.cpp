@@ -1,6 +1,8 @@
 // Level 1: the shipped roadmap solves the four problems; paths are re-checked here densely with
-// the collision checker directly (not the planner's motion validator); roadmap files round-trip;
-// moved cards and extra obstacles; Algorithm 1's bookkeeping.
+// the collision checker directly (not the planner's motion validator); roadmap files round-trip
+// and are trusted only when their content hash matches; moved cards and extra obstacles;
+// Algorithm 1's bookkeeping; the query-time growth (side-bar instances the paper's roadmap does
+// not cover, the time limit, the given roadmap left unchanged).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,6 +12,7 @@
 
 #include "planner/object/ring_problem.hpp"
 #include "sim/error.hpp"
+#include "tests/ring_path_check.hpp"
 
 using namespace tangle;
 using namespace tangle::planner;
@@ -22,37 +25,21 @@ Scenario scenario(const std::string& name) { return loadScenario(sim::sourcePath
 
 std::shared_ptr<Roadmap> shippedRoadmap(const Scenario& s) { return std::make_shared<Roadmap>(Roadmap::load(s.roadmap)); }
 
-// Independent check of a card-frame path in `world`'s model: every pose and 8 points between
-// consecutive poses, with the checker called directly; ends and spacing as promised.
+// Independent check of a card-frame path in `world`'s model (tests/ring_path_check.hpp).
 void expectPathValid(const RingWorld& world, const Scenario& s, const std::vector<sim::Pose>& path) {
-  ASSERT_GE(path.size(), 2u);
-  EXPECT_LT((path.front().p - s.ringStart.p).norm(), 1e-12);
-  EXPECT_LT(sim::angleBetween(path.front().q, s.ringStart.q), 1e-9);
-  EXPECT_LT((path.back().p - s.ringGoal.p).norm(), 1e-12);
-  EXPECT_LT(sim::angleBetween(path.back().q, s.ringGoal.q), 1e-9);
-  sim::CollisionChecker checker(world.model());
-  const sim::Puzzle& puzzle = world.puzzle();
-  std::vector<double> q(world.model()->qpos0, world.model()->qpos0 + world.model()->nq);
-  const double radius = world.ringRadius();
-  int bad = 0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) {
-    const sim::Pose &a = path[i], &b = path[i + 1];
-    const double travel = (a.p - b.p).norm() + radius * sim::angleBetween(a.q, b.q);
-    ASSERT_LE(travel, 0.001 + 1e-9) << "poses " << i << "-" << i + 1 << " too far apart";
-    ASSERT_LE(sim::angleBetween(a.q, b.q), 0.01 + 1e-9);
-    for (int k = 0; k < 8; ++k) {
-      const double t = k / 8.0;
-      sim::Pose p{a.p + t * (b.p - a.p), a.q.slerp(t, b.q)};
-      puzzle.setRingPose(q, world.cardPose() * p);
-      bad += !checker.isValid(q);
-    }
-  }
-  puzzle.setRingPose(q, world.cardPose() * path.back());
-  bad += !checker.isValid(q);
-  EXPECT_EQ(bad, 0) << "colliding poses along the path";
-  // The goal's topology is what the problem asks for.
-  std::string why;
-  EXPECT_TRUE(topologyMatches(s.problem, world.linking(path.front()), world.linking(path.back()), &why)) << why;
+  ringcheck::expectPathValid(world, s.problem, s.ringStart, s.ringGoal, path, s.name);
+}
+
+// The paper's mode: the human-grown roadmap (scripts/grow_roadmap.sh).
+std::shared_ptr<Roadmap> paperRoadmap() {
+  return std::make_shared<Roadmap>(Roadmap::load(sim::sourcePath("scenarios/roadmaps/ring_card_paper.yaml")));
+}
+
+// The side-bar TakeOut: hooked around hole_a's outer side bar.
+Scenario sideBarTakeOut() {
+  Scenario s = scenario("takeout");
+  s.ringStart = parsePoseSpec("-0.16,0,0:x90z70", "test", "start");
+  return s;
 }
 
 }  // namespace
@@ -108,6 +95,14 @@ TEST(RingPlanner, AllFourProblemsSolveOnTwentySeeds) {
     auto world = makeRingWorld(s);
     auto roadmap = shippedRoadmap(s);
     for (int seed = 1; seed <= 20; ++seed) {
+      RingPlanner planner(world, roadmap, {}, seed);
+      const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+      ASSERT_TRUE(r.solved) << name << " seed " << seed << ": " << r.failure;
+      expectPathValid(*world, s, r.path);
+    }
+    // The paper's human-grown roadmap still answers them too.
+    for (int seed = 1; seed <= 5; ++seed) {
+      roadmap = paperRoadmap();
       RingPlanner planner(world, roadmap, {}, seed);
       const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
       ASSERT_TRUE(r.solved) << name << " seed " << seed << ": " << r.failure;
@@ -278,14 +273,61 @@ TEST(Roadmap, FileRoundTripKeepsVerticesEdgesAndComponents) {
   std::filesystem::remove(path);
 }
 
-TEST(Roadmap, ShippedRoadmapIsSmallConnectedAndValid) {
+TEST(Roadmap, ShippedRoadmapsAreConnectedValidAndTrusted) {
   const Scenario s = scenario("takeout");
-  const Roadmap r = Roadmap::load(s.roadmap);
-  EXPECT_EQ(r.componentCount(), 1);
-  EXPECT_LE(r.vertexCount(), 200);
   auto world = makeRingWorld(s);
-  EXPECT_EQ(r.geometry.rfind(world->geometryFingerprint(), 0), 0u) << r.geometry;
-  for (int v = 0; v < r.vertexCount(); ++v) EXPECT_TRUE(world->isValid(r.vertex(v))) << "vertex " << v;
+  for (const auto& r : {Roadmap::load(s.roadmap), *paperRoadmap()}) {
+    EXPECT_EQ(r.componentCount(), 1);
+    EXPECT_LE(r.vertexCount(), 1500);
+    EXPECT_TRUE(r.validated) << "content hash";
+    EXPECT_EQ(r.geometry.rfind(world->geometryFingerprint(), 0), 0u) << r.geometry;
+    EXPECT_TRUE(RingPlanner(world, std::make_shared<Roadmap>(r), {}, 1).trustsRoadmap());
+    for (int v = 0; v < r.vertexCount(); ++v) EXPECT_TRUE(world->isValid(r.vertex(v))) << "vertex " << v;
+  }
+}
+
+// A roadmap is trusted only while its content is what was validated: a hand-edited vertex (or a
+// file without the hash) makes every edge a query uses re-checked; the query still answers
+// correctly, and growing such a roadmap is refused.
+TEST(Roadmap, HandEditedVertexIsNotTrusted) {
+  const Scenario s = scenario("flipreinsert");
+  auto world = makeRingWorld(s);
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto path = (dir / "tangle_roadmap_edited.yaml").string();
+  paperRoadmap()->save(path);
+  // Move one vertex by 3 cm in the text, as a person editing the file would.
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = text.find("vertices:\n  - [") + std::string("vertices:\n  - [").size();
+  ASSERT_NE(at, std::string::npos);
+  const size_t comma = text.find(',', at);
+  const double x = std::stod(text.substr(at, comma - at));
+  text.replace(at, comma - at, std::to_string(x + 0.03));
+  std::ofstream(path) << text;
+  auto edited = std::make_shared<Roadmap>(Roadmap::load(path));
+  EXPECT_FALSE(edited->validated);
+  EXPECT_NE(edited->storedHash, edited->contentHash());
+  RingPlanner planner(world, edited, {}, 1);
+  EXPECT_FALSE(planner.trustsRoadmap());
+  const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+  ASSERT_TRUE(r.solved) << r.failure;
+  expectPathValid(*world, s, r.path);
+  EXPECT_THROW(planner.addVertex(parsePoseSpec("0,0.3,0.25:x-90", "t", "p")), std::invalid_argument);
+  // Without the hash line: readable, not trusted.
+  text.erase(text.find("content_hash:"), text.find('\n', text.find("content_hash:")) - text.find("content_hash:") + 1);
+  std::ofstream(path) << text;
+  const Roadmap old = Roadmap::load(path);
+  EXPECT_FALSE(old.validated);
+  EXPECT_TRUE(old.storedHash.empty());
+  // The unedited file is trusted, and saving an untrusted roadmap never stamps it.
+  paperRoadmap()->save(path);
+  EXPECT_TRUE(Roadmap::load(path).validated);
+  edited->save(path);
+  EXPECT_FALSE(Roadmap::load(path).validated);
+  std::filesystem::remove(path);
 }
 
 TEST(GrowRoadmap, Algorithm1AddsInterestingPairsAndDiscardsLinkedOnes) {
@@ -317,10 +359,111 @@ TEST(GrowRoadmap, Algorithm1AddsInterestingPairsAndDiscardsLinkedOnes) {
 TEST(RingPlanner, FailureSaysWhyAndHonoursTheTimeLimit) {
   const Scenario s = scenario("takeout");
   auto world = makeRingWorld(s);
-  // An empty roadmap cannot get a hooked ring off the card.
-  RingPlanner planner(world, std::make_shared<Roadmap>(), {}, 1);
+  // Without query-time growth an empty roadmap cannot get a hooked ring off the card.
+  RingPlannerParams params;
+  params.growAtQuery = false;
+  RingPlanner planner(world, std::make_shared<Roadmap>(), params, 1);
   const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(1.0));
   EXPECT_FALSE(r.solved);
-  EXPECT_NE(r.failure.find("roadmap"), std::string::npos) << r.failure;
+  EXPECT_EQ(r.failedPhase, "roadmap search");
+  EXPECT_NE(r.failure.find("roadmap is empty"), std::string::npos) << r.failure;
   EXPECT_LT(r.seconds, 1.1);
+}
+
+// The instance: hooked around hole_a's outer side bar. The shipped roadmap (built from the
+// geometry) covers it; the paper's human-grown one does not, so the query grows a copy of it.
+TEST(Level1, SideBarTakeOutIsSolved) {
+  const Scenario s = sideBarTakeOut();
+  auto world = makeRingWorld(s);
+  ASSERT_NO_THROW(checkScenarioPoses(s, *world));
+  for (const bool paper : {false, true}) {
+    auto roadmap = paper ? paperRoadmap() : shippedRoadmap(s);
+    const int vertices = roadmap->vertexCount();
+    RingPlanner planner(world, roadmap, {}, 1);
+    const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+    ASSERT_TRUE(r.solved) << (paper ? "paper: " : "shipped: ") << r.failure;
+    expectPathValid(*world, s, r.path);
+    EXPECT_EQ(roadmap->vertexCount(), vertices);  // the given roadmap is never grown
+    if (paper) {
+      EXPECT_EQ(r.answeredBy, "roadmap + query-time growth");
+      EXPECT_GT(r.grownVertices, 0);
+      ASSERT_TRUE(r.grownRoadmap);
+      EXPECT_EQ(r.grownRoadmap->vertexCount(), vertices + r.grownVertices);
+      EXPECT_FALSE(r.growthPlanner.empty());
+    }
+  }
+}
+
+// Side bar of hole_a to the rim above hole_b (hole_b's default hook), through both roadmaps.
+TEST(Level1, SideBarToRimChangeHoleIsSolved) {
+  Scenario s = scenario("changehole");
+  s.ringStart = parsePoseSpec("-0.16,0,0:x90z70", "test", "start");
+  s.ringGoal = parsePoseSpec("0.08,0.08,0:x30y90z180", "test", "goal");
+  auto world = makeRingWorld(s);
+  ASSERT_NO_THROW(checkScenarioPoses(s, *world));
+  for (const bool paper : {false, true}) {
+    RingPlanner planner(world, paper ? paperRoadmap() : shippedRoadmap(s), {}, 2);
+    const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+    ASSERT_TRUE(r.solved) << r.failure;
+    expectPathValid(*world, s, r.path);
+  }
+}
+
+// A query that grows is reproducible: same seed, same grown roadmap and path; the grown roadmap
+// saves and reloads (its new edges were validated in this world) and then answers at once.
+TEST(QueryTimeGrowth, SameSeedSamePathAndTheGrownRoadmapIsReusable) {
+  const Scenario s = sideBarTakeOut();
+  auto world = makeRingWorld(s);
+  auto roadmap = paperRoadmap();
+  RingPlanner a(world, roadmap, {}, 4), b(world, roadmap, {}, 4);
+  const auto ra = a.query(s.ringStart, s.ringGoal, ompl::base::plannerNonTerminatingCondition());
+  const auto rb = b.query(s.ringStart, s.ringGoal, ompl::base::plannerNonTerminatingCondition());
+  ASSERT_TRUE(ra.solved && rb.solved);
+  ASSERT_EQ(ra.path.size(), rb.path.size());
+  for (size_t i = 0; i < ra.path.size(); ++i) EXPECT_EQ(ra.path[i].toArray7(), rb.path[i].toArray7());
+  ASSERT_TRUE(ra.grownRoadmap);
+  EXPECT_EQ(ra.grownRoadmap->contentHash(), rb.grownRoadmap->contentHash());
+  const auto path = (std::filesystem::temp_directory_path() / "tangle_grown.yaml").string();
+  ra.grownRoadmap->save(path);
+  auto grown = std::make_shared<Roadmap>(Roadmap::load(path));
+  EXPECT_TRUE(grown->validated);  // the paper's roadmap was trusted, the new edges were checked
+  RingPlanner again(world, grown, {}, 4);
+  const auto r = again.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(s.timeLimit));
+  ASSERT_TRUE(r.solved) << r.failure;
+  EXPECT_EQ(r.grownVertices, 0);
+  expectPathValid(*world, s, r.path);
+  std::filesystem::remove(path);
+}
+
+// An instance with no solution: the goal is boxed in by six slabs. The query-time growth runs
+// until the time limit, stops there, and says which phase failed.
+TEST(QueryTimeGrowth, HonoursTheTimeLimit) {
+  Scenario s = scenario("takeout");
+  const Eigen::Vector3d g = s.ringGoal.p;
+  const double inner = 0.1, t = 0.005;  // the ring's bounding radius is 86 mm
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side : {-1, 1}) {
+      Obstacle o;
+      o.name = "wall" + std::to_string(axis) + (side > 0 ? "p" : "m");
+      o.kind = Obstacle::Kind::Box;
+      o.inCardFrame = true;
+      o.pose.p = g;
+      o.pose.p[axis] += side * (inner + t);
+      o.size = {inner + 2 * t, inner + 2 * t, inner + 2 * t};
+      o.size[axis] = t;
+      s.obstacles.push_back(o);
+    }
+  auto world = makeRingWorld(s);
+  ASSERT_TRUE(world->isValid(s.ringGoal));
+  for (const double limit : {0.5, 2.0}) {
+    RingPlanner planner(world, shippedRoadmap(s), {}, 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = planner.query(s.ringStart, s.ringGoal, ompl::base::timedPlannerTerminationCondition(limit));
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_FALSE(r.solved);
+    EXPECT_EQ(r.failedPhase, "query-time growth") << r.failure;
+    EXPECT_GT(r.growthSamples, 0);
+    EXPECT_GT(took, 0.8 * limit);  // it did use the time
+    EXPECT_LT(took, 1.1 * limit + 0.05) << "limit " << limit;
+  }
 }

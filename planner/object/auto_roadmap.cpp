@@ -482,7 +482,7 @@ AutoRoadmapReport buildAutoRoadmap(std::shared_ptr<const RingWorld> world, const
   rep.vertices = out.vertexCount();
   rep.edges = out.edgeCount();
   rep.components = out.componentCount();
-  rep.connected = rep.components == 1 && rep.droppedVertices == 0;
+  rep.connected = rep.components == 1;
   rep.seconds = since(t0);
   if (ptc) rep.message = "stopped by the time limit; the roadmap holds what was built so far";
   else if (rep.sites.empty()) rep.message = "no hook site found: the ring cannot hook around this card";

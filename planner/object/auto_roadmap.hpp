@@ -47,7 +47,7 @@ struct AutoRoadmapReport {
   int freeVertices = 0, exitVertices = 0;
   int growPairs = 0, growConnected = 0, droppedVertices = 0;
   int vertices = 0, edges = 0, components = 0;
-  bool connected = false;
+  bool connected = false;          // one component (after dropping what could not be joined)
   double seconds = 0;
   std::vector<std::pair<std::string, double>> stages;  // wall seconds per stage
   std::string message;
