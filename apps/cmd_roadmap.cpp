@@ -1,7 +1,10 @@
 // `tangle roadmap init|info|add|grow`: the human-in-the-loop tools of Algorithm 1;
 // `tangle roadmap auto OBJECT_MODEL --out FILE [--seed N] [--time S]`: a roadmap from the
-// geometry alone (planner/object/auto_roadmap.hpp).
+// geometry alone (planner/object/auto_roadmap.hpp);
+// `tangle roadmap show ROADMAP --out PNG [--model OBJECT_MODEL] [--edges] [--size WxH]`: every
+// vertex drawn as a thin ring around the card, coloured by connected component.
 // Poses are in the card frame: x,y,z,qw,qx,qy,qz or x,y,z:ROT (e.g. -0.08,0.08,0:y90z180).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +18,8 @@
 #include "planner/object/auto_roadmap.hpp"
 #include "planner/object/ring_planner.hpp"
 #include "planner/scenario.hpp"
+#include "render/png_writer.hpp"
+#include "render/renderer.hpp"
 #include "sim/error.hpp"
 
 namespace tangle::apps {
@@ -24,10 +29,10 @@ using planner::Roadmap;
 
 struct RoadmapArgs {
   std::string roadmap, model = sim::sourcePath("models/puzzle/ring_card.xml");
-  std::string pose, start, goal, out;
+  std::string pose, start, goal, out, size = "1280x960";
   double seconds = 10;
   std::uint64_t seed = 1;
-  bool verify = false, restamp = false;
+  bool verify = false, restamp = false, edges = false;
 };
 
 std::shared_ptr<planner::RingWorld> world(const RoadmapArgs& a) {
@@ -141,6 +146,72 @@ void autoBuild(const RoadmapArgs& a) {
   r.save(a.out);
 }
 
+// Thin rings (the capsules' axes as lines) for every vertex, coloured by component (largest
+// first), and optionally the straight centre path of every edge.
+std::vector<mjvGeom> roadmapGeoms(const Roadmap& r, const planner::RingWorld& w, bool edges) {
+  static const float palette[][3] = {{0.10f, 0.35f, 0.85f}, {0.85f, 0.15f, 0.10f}, {0.10f, 0.65f, 0.20f},
+                                     {0.75f, 0.20f, 0.75f}, {0.95f, 0.55f, 0.05f}, {0.05f, 0.65f, 0.70f},
+                                     {0.45f, 0.30f, 0.15f}, {0.40f, 0.40f, 0.40f}};
+  std::map<int, int> size;
+  for (int v = 0; v < r.vertexCount(); ++v) ++size[r.component(v)];
+  std::vector<std::pair<int, int>> order;  // (-size, component)
+  for (auto [c, n] : size) order.emplace_back(-n, c);
+  std::sort(order.begin(), order.end());
+  std::map<int, int> colour;
+  for (size_t i = 0; i < order.size(); ++i) colour[order[i].second] = static_cast<int>(std::min<size_t>(i, 7));
+  std::vector<mjvGeom> out;
+  auto line = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const float* rgb, float alpha, double width) {
+    mjvGeom g;
+    const float rgba[4] = {rgb[0], rgb[1], rgb[2], alpha};
+    mjv_initGeom(&g, mjGEOM_LINE, nullptr, nullptr, nullptr, rgba);
+    mjv_makeConnector(&g, mjGEOM_LINE, width, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+    g.category = mjCAT_DECOR;
+    out.push_back(g);
+  };
+  for (int v = 0; v < r.vertexCount(); ++v) {
+    const sim::Pose p = w.cardPose() * r.vertex(v);
+    for (const auto& axis : w.puzzle().ring.axes)
+      line(p * axis[0], p * axis[1], palette[colour[r.component(v)]], 0.6f, 1.5);
+  }
+  if (edges) {
+    const float grey[3] = {0.2f, 0.2f, 0.2f};
+    for (const auto& e : r.edges())
+      line(w.cardPose() * r.vertex(e.a).p, w.cardPose() * r.vertex(e.b).p, grey, 0.25f, 1.0);
+  }
+  return out;
+}
+
+void show(const RoadmapArgs& a) {
+  const Roadmap r = Roadmap::load(a.roadmap);
+  int width = 0, height = 0;
+  if (std::sscanf(a.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0 || width > 8192 ||
+      height > 8192)
+    throw InputError("command line", "--size", "expected WxH (e.g. 1280x960), got '" + a.size + "'");
+  auto w = world(a);
+  const mjModel* m = w->model();
+  sim::DataPtr d = sim::makeData(m);
+  // The model's own ring is moved far out of view; the roadmap's rings are drawn instead.
+  sim::Pose away;
+  away.p = Eigen::Vector3d(0, 0, -100);
+  w->puzzle().setRingPose(std::span<double>(d->qpos, m->nq), away);
+  mj_forward(m, d.get());
+  render::CameraSpec cam;  // in front of the card (its -z side, where the robot stands), from above left
+  const Eigen::Vector3d centre = w->cardPose() * Eigen::Vector3d(0, -0.02, 0);
+  const Eigen::Vector3d look = w->cardPose().q * Eigen::Vector3d::UnitZ();
+  cam.lookat = {centre.x(), centre.y(), centre.z()};
+  cam.distance = 1.1;
+  cam.azimuth = std::atan2(look.y(), look.x()) * 180 / M_PI + 30;  // turned a little: rings across the card show as ellipses
+  cam.elevation = -20;
+  render::OffscreenRenderer renderer(m, width, height, a.model);
+  renderer.setExtraGeoms(roadmapGeoms(r, *w, a.edges));
+  char text[160];
+  std::snprintf(text, sizeof text, "%s: %d vertices, %d edges, %d component%s", a.roadmap.c_str(), r.vertexCount(),
+                r.edgeCount(), r.componentCount(), r.componentCount() == 1 ? "" : "s");
+  render::writePng(a.out, renderer.render(d.get(), cam, {text}));
+  std::printf("wrote %s (%dx%d): %d vertices%s\n", a.out.c_str(), width, height, r.vertexCount(),
+              a.edges ? " and their edges" : "");
+}
+
 }  // namespace
 
 void addRoadmapCommand(CLI::App& app) {
@@ -190,6 +261,12 @@ void addRoadmapCommand(CLI::App& app) {
   au->add_option("--time", a->seconds, "time limit in seconds (default 300)")->check(CLI::PositiveNumber);
   au->preparse_callback([a](std::size_t) { a->seconds = 300; });
   au->callback([a] { autoBuild(*a); });
+  auto* sh = cmd->add_subcommand("show", "draw every vertex as a thin ring around the card, coloured by component");
+  common(sh);
+  sh->add_option("--out", a->out, "PNG file to write")->required();
+  sh->add_flag("--edges", a->edges, "also draw each edge's centre path");
+  sh->add_option("--size", a->size, "image size WxH (default 1280x960)");
+  sh->callback([a] { show(*a); });
 }
 
 }  // namespace tangle::apps

@@ -100,6 +100,15 @@ Image OffscreenRenderer::render(const mjData* d, const CameraSpec& spec,
 
   // mjv_updateScene only reads mjData, but its C signature is non-const.
   mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, nullptr, &cam, mjCAT_ALL, &scene_);
+  if (!extraGeoms_.empty()) {
+    if (scene_.ngeom + static_cast<int>(extraGeoms_.size()) > scene_.maxgeom) {
+      mjv_freeScene(&scene_);
+      mjv_makeScene(m_, &scene_, kMaxGeom + static_cast<int>(extraGeoms_.size()));
+      mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, nullptr, &cam, mjCAT_ALL, &scene_);
+    }
+    std::memcpy(scene_.geoms + scene_.ngeom, extraGeoms_.data(), extraGeoms_.size() * sizeof(mjvGeom));
+    scene_.ngeom += static_cast<int>(extraGeoms_.size());
+  }
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scene_, &con_);
 

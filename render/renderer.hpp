@@ -73,6 +73,10 @@ class OffscreenRenderer {
   Image render(const mjData* d, const CameraSpec& camera,
                const std::vector<std::string>& overlayLines = {});
 
+  // Decoration geoms (mjv_initGeom'd: markers, lines) drawn with the model in every later
+  // render(); the scene is enlarged if they do not fit. An empty list removes them.
+  void setExtraGeoms(std::vector<mjvGeom> geoms) { extraGeoms_ = std::move(geoms); }
+
  private:
   const mjModel* m_;            // the model rendered (caller's or ownModel_)
   sim::ModelPtr ownModel_;      // private copy when the offscreen buffer had to be enlarged
@@ -83,6 +87,7 @@ class OffscreenRenderer {
   mjrContext con_;
   mjvOption opt_;
   std::vector<unsigned char> scratch_;  // bottom-up pixels from mjr_readPixels
+  std::vector<mjvGeom> extraGeoms_;
 };
 
 }  // namespace tangle::render

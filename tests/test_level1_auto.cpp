@@ -1,17 +1,20 @@
 // The roadmap made from the geometry alone (tangle roadmap auto): deterministic for a seed, the
 // shipped file is exactly what it builds, it covers every hook site with both signs, and on two
 // other puzzle geometries (scripts/gen_puzzle.py variants) it answers random instances of every
-// problem type, each path re-checked densely by the test-side checker.
+// problem type, each path re-checked densely by the test-side checker; `roadmap show` draws it.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <random>
 
 #include "planner/object/auto_roadmap.hpp"
 #include "planner/object/hook_sampler.hpp"
 #include "planner/object/ring_problem.hpp"
+#include "render/png_writer.hpp"
 #include "sim/error.hpp"
 #include "tests/ring_path_check.hpp"
 
@@ -103,3 +106,29 @@ TEST_P(AutoRoadmapOnVariant, SolvesRandomInstancesOfEveryProblemType) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, AutoRoadmapOnVariant, ::testing::Values("wide_holes", "small_ring"));
+
+// `tangle roadmap show` draws a roadmap's vertices coloured by component: a roadmap of two
+// components shows the first two palette colours, an empty card none of them.
+TEST(RoadmapShow, DrawsEveryComponentInItsColour) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string file = (dir / "tangle_show_two.yaml").string(), png = (dir / "tangle_show_two.png").string();
+  Roadmap r;
+  for (const char* spec : {"-0.08,0.08,0:x0y90z180", "0.08,0.08,0:x0y90z180", "0.08,0.155,0:x90y90z180"})
+    r.addVertex(parsePoseSpec(spec, "t", "v"));
+  r.addEdge(1, 2);  // components {1, 2} (blue, the largest) and {0} (red)
+  r.save(file);
+  const std::string cmd = std::string(TANGLE_BINARY) + " roadmap show " + file + " --out " + png + " --size 640x480 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const render::Image img = render::readPng(png);
+  ASSERT_EQ(img.width, 640);
+  int blue = 0, red = 0;
+  for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    const int R = img.rgb[i], G = img.rgb[i + 1], B = img.rgb[i + 2];
+    blue += B > 120 && B > 2 * R && B > G + 40;
+    red += R > 120 && R > 3 * G && R > 3 * B;
+  }
+  EXPECT_GT(blue, 200);
+  EXPECT_GT(red, 100);
+  std::filesystem::remove(file);
+  std::filesystem::remove(png);
+}
