@@ -210,8 +210,8 @@ void addRingCommand(CLI::App& app) {
       throw InputError("command line", "--sampler", "unknown sampler '" + a->sampler + "' (uniform, bridge, obstacle)");
     if (!a->keepGrown.empty() && (a->planner != "roadmap" || a->runs > 0))
       throw InputError("command line", "--keep-grown", "only with a single roadmap run (no --runs, --planner roadmap)");
-    if (!a->keepGrown.empty() && std::filesystem::exists(a->keepGrown) &&
-        std::filesystem::equivalent(a->keepGrown, planner::loadScenario(a->scenario).roadmap))
+    std::error_code ec;
+    if (!a->keepGrown.empty() && std::filesystem::equivalent(a->keepGrown, planner::loadScenario(a->scenario).roadmap, ec))
       throw InputError("command line", "--keep-grown", "is the scenario's own roadmap; a query never overwrites it");
     const int rc = a->planner == "roadmap" ? runRoadmap(*a) : runBaselines(*a);
     if (rc) throw CLI::RuntimeError(rc);

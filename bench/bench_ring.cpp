@@ -12,7 +12,7 @@
 // [--model FILE]: random valid level-1 instances of each problem type (HookSampler: every hook
 // site, both signs, random spin/tilt/offset; TakeOut goals free in front of the card), each
 // queried once within --time-limit and its path re-checked (ringPathProblem); success rate,
-// times, and how the queries were answered.
+// times, and how the queries were answered. --no-growth: the roadmap's links only.
 #include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
@@ -121,7 +121,7 @@ Problem familyProblem(const std::string& name) {
 
 // Random instances per problem type, one query each through `roadmapFile`, re-checked.
 std::string families(const std::vector<std::string>& names, int instances, const std::string& model,
-                     const std::string& roadmapFile, double limit, std::uint64_t seed) {
+                     const std::string& roadmapFile, double limit, std::uint64_t seed, bool growth) {
   auto world = std::make_shared<RingWorld>(sim::loadModel(model), model);
   auto roadmap = std::make_shared<Roadmap>(Roadmap::load(roadmapFile));
   const HookSampler sampler(world);
@@ -137,7 +137,9 @@ std::string families(const std::vector<std::string>& names, int instances, const
       const auto inst = sampler.instance(problem, rng);
       if (!inst) throw InputError(model, "", "no " + problemName(problem) + " instance: the geometry has no such site");
       ++made;
-      RingPlanner p(world, roadmap, {}, seed + static_cast<std::uint64_t>(i));
+      RingPlannerParams params;
+      params.growAtQuery = growth;
+      RingPlanner p(world, roadmap, params, seed + static_cast<std::uint64_t>(i));
       const double c0 = threadCpuSeconds();
       const auto r = p.query(inst->start, inst->goal, ompl::base::timedPlannerTerminationCondition(limit));
       cpu.push_back((threadCpuSeconds() - c0) * 1e3);
@@ -183,6 +185,8 @@ int main(int argc, char** argv) {
   app.add_option("--families", familyNames, "random level-1 instances of these problem types (comma-separated)")
       ->delimiter(',');
   app.add_option("--instances", instances, "with --families: instances per family")->check(CLI::PositiveNumber);
+  bool noGrowth = false;
+  app.add_flag("--no-growth", noGrowth, "with --families: no query-time growth (the roadmap's links only)");
   app.add_option("--model", model, "with --families: object-only model");
   auto* roadmapOpt = app.add_option("--roadmap", roadmapFile, "with --families or --roadmap-only: roadmap file (default: the shipped one / the scenario's)");
   app.add_flag("--roadmap-only", roadmapOnlyMode, "only our roadmap planner's query times (no baselines)");
@@ -205,7 +209,7 @@ int main(int argc, char** argv) {
         throw InputError("command line", "--samplers", "unknown sampler '" + s + "'");
     const bool roadmapGiven = roadmapOpt->count() > 0;
     if (!familyNames.empty()) {
-      const std::string table = families(familyNames, instances, model, roadmapFile, limit, seed);
+      const std::string table = families(familyNames, instances, model, roadmapFile, limit, seed, !noGrowth);
       std::fputs(table.c_str(), stdout);
       if (!out.empty()) {
         std::ofstream f(out);

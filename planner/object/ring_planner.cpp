@@ -161,9 +161,10 @@ bool RingPlanner::growForQuery(const sim::Pose& start, const sim::Pose& goal, co
                       "gap at a crossing, or any), Gaussian near the ends, uniform; visibility rule";
   if (!grown_) {
     // The planner's roadmap (maybe shared with other planners, or a shipped file) is never
-    // changed: the query grows its own copy, which keeps the source's trust.
+    // changed: the query grows its own copy, which keeps the source's trust on this key (what
+    // is valid among extra obstacles is valid without them).
     grown_ = std::make_shared<Roadmap>(*roadmap_);
-    grown_->validated = roadmap_->validated && trustEdges_;
+    grown_->validated = roadmap_->validated && !roadmap_->geometry.empty() && roadmap_->geometry == validationKey();
     roadmap_ = grown_;
   }
   const int v0 = roadmap_->vertexCount(), e0 = roadmap_->edgeCount();
