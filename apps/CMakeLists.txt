@@ -6,7 +6,8 @@ add_executable(tangle
   cmd_roadmap.cpp
   cmd_ring.cpp
   cmd_render.cpp
-  cmd_solve.cpp)
+  cmd_solve.cpp
+  cmd_instances.cpp)
 tangle_target_defaults(tangle)
 target_include_directories(tangle SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(tangle PRIVATE tangle_manipulation tangle_object tangle_exec tangle_modelgen tangle_render CLI11::CLI11

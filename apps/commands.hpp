@@ -13,6 +13,7 @@ void addRoadmapCommand(CLI::App& app);    // cmd_roadmap.cpp
 void addRingCommand(CLI::App& app);       // cmd_ring.cpp
 void addRenderCommands(CLI::App& app);    // cmd_render.cpp: render, execute
 void addSolveCommand(CLI::App& app);      // cmd_solve.cpp
+void addInstancesCommand(CLI::App& app);  // cmd_instances.cpp
 
 // Physics playback of DIR/plan.json filmed to DIR/frames and DIR/video.mp4 (cmd_render.cpp).
 int renderRunDir(const std::string& dir, const std::string& size, double fps, const std::string& camera);

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   tangle::apps::addRingCommand(app);
   tangle::apps::addRenderCommands(app);
   tangle::apps::addSolveCommand(app);
+  tangle::apps::addInstancesCommand(app);
   if (const std::string bad = unknownSubcommand(app, argc, argv); !bad.empty())
     return fail(2, "command line: ", bad.c_str());
   try {
