@@ -15,7 +15,8 @@ foreach(src ${TANGLE_TEST_SOURCES})
   add_dependencies(${name} tangle)
   # ctest -L regression: the CI-sized success-rate and physics gates; ctest -L bench: tangle-bench.
   set(label unit)
-  if(name STREQUAL "test_regression" OR name STREQUAL "test_physics" OR name STREQUAL "test_level1_regression")
+  if(name STREQUAL "test_regression" OR name STREQUAL "test_physics" OR name STREQUAL "test_level1_regression"
+     OR name STREQUAL "test_instances_regression")
     set(label regression)
   elseif(name STREQUAL "test_bench")
     set(label bench)
