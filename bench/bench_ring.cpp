@@ -166,6 +166,15 @@ std::string families(const std::vector<std::string>& names, int instances, const
   return t.str();
 }
 
+// The table to stdout and, if given, to `out`.
+void emitTable(const std::string& table, const std::string& out) {
+  std::fputs(table.c_str(), stdout);
+  if (out.empty()) return;
+  std::ofstream f(out);
+  if (!f) throw InputError(out, "", "cannot write");
+  f << table;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,23 +218,11 @@ int main(int argc, char** argv) {
         throw InputError("command line", "--samplers", "unknown sampler '" + s + "'");
     const bool roadmapGiven = roadmapOpt->count() > 0;
     if (!familyNames.empty()) {
-      const std::string table = families(familyNames, instances, model, roadmapFile, limit, seed, !noGrowth);
-      std::fputs(table.c_str(), stdout);
-      if (!out.empty()) {
-        std::ofstream f(out);
-        if (!f) throw InputError(out, "", "cannot write");
-        f << table;
-      }
+      emitTable(families(familyNames, instances, model, roadmapFile, limit, seed, !noGrowth), out);
       return 0;
     }
     if (roadmapOnlyMode) {
-      const std::string table = roadmapOnly(problems, runs, reps, seed, roadmapGiven ? roadmapFile : "");
-      std::fputs(table.c_str(), stdout);
-      if (!out.empty()) {
-        std::ofstream f(out);
-        if (!f) throw InputError(out, "", "cannot write");
-        f << table;
-      }
+      emitTable(roadmapOnly(problems, runs, reps, seed, roadmapGiven ? roadmapFile : ""), out);
       return 0;
     }
     std::ostringstream table;

@@ -67,7 +67,7 @@ TEST(RandomInstances, TwoLevelSolvesPassTheValidator) {
   std::map<std::string, int> byPhase;
   for (const char* family : kFamilies) {
     int ok = 0;
-    double worst = 0, sum = 0;
+    double worst = 0, sum = 0, drift = 0;
     for (int k = 1; k <= count; ++k) {
       const std::string name = std::string(family) + "-" + std::to_string(k);
       const fs::path file = root / "set" / family / (name + ".yaml");
@@ -101,11 +101,15 @@ TEST(RandomInstances, TwoLevelSolvesPassTheValidator) {
         continue;
       }
       ++ok;
+      drift = std::max(drift, r.worstGripDrift);
       fs::remove_all(out);
     }
     valid += ok;
-    std::printf("%s: %d/%d valid plans; wall median-free mean %.2f s, slowest %.2f s\n", family, ok, count,
-                sum / count, worst);
+    // Grip drift: ring travel in a holding tool since the hold began (validator's measure, pos +
+    // R * angle); the target is the IK tolerance, 0.5 mm / 0.005 rad.
+    std::printf("%s: %d/%d valid plans; mean wall %.2f s, slowest %.2f s; worst grip drift %.2f mm\n", family, ok,
+                count, sum / count, worst, drift * 1e3);
+    std::fflush(stdout);
   }
   for (const auto& [phase, n] : byPhase) std::printf("failed in %s: %d\n", phase.c_str(), n);
   std::printf("all families: %d/%d (%.1f %%) valid\n", valid, total, 100.0 * valid / total);
