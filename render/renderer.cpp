@@ -184,8 +184,15 @@ Image OffscreenRenderer::render(const FrameScene& frame, const std::vector<std::
   last_ = RenderStageTimes{};
   last_.frames = 1;
   const double t0 = threadCpuSeconds();
+  // Decoration geoms go after the recorded ones; the scene grows when they do not fit.
+  const size_t needed = frame.geoms.size() + extraGeoms_.size();
+  if (needed > static_cast<size_t>(scene_.maxgeom)) {
+    mjv_freeScene(&scene_);
+    mjv_makeScene(m_, &scene_, static_cast<int>(needed));
+  }
   std::copy(frame.geoms.begin(), frame.geoms.end(), scene_.geoms);
-  scene_.ngeom = static_cast<int>(frame.geoms.size());
+  std::copy(extraGeoms_.begin(), extraGeoms_.end(), scene_.geoms + frame.geoms.size());
+  scene_.ngeom = static_cast<int>(needed);
   scene_.nlight = frame.nlight;
   std::copy(frame.lights.begin(), frame.lights.end(), scene_.lights);
   std::copy(frame.camera.begin(), frame.camera.end(), scene_.camera);

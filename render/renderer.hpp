@@ -136,15 +136,19 @@ class OffscreenRenderer {
   // Renders a recorded scene of this renderer's model (or of a copy of it, renderModel()).
   Image render(const FrameScene& scene, const std::vector<std::string>& overlayLines = {});
 
-  // The model whose sizes and quality a renderer of `width` x `height` at `quality` needs: `m`
-  // itself (nullptr returned) when it already fits, else a copy with offwidth/offheight and
-  // vis.quality set. Renderers on several threads can share one such copy (read-only).
   // Stage times of the last render() and of all of them.
   const RenderStageTimes& lastTimes() const { return last_; }
   const RenderStageTimes& totalTimes() const { return total_; }
 
+  // The model whose sizes and quality a renderer of `width` x `height` at `quality` needs: `m`
+  // itself (nullptr returned) when it already fits, else a copy with offwidth/offheight and
+  // vis.quality set. Renderers on several threads can share one such copy (read-only).
   static sim::ModelPtr renderModel(const mjModel* m, int width, int height,
                                    const std::optional<RenderQuality>& quality);
+
+  // Decoration geoms (mjv_initGeom'd: markers, lines) drawn with the model in every later
+  // render(); the scene is enlarged if they do not fit. An empty list removes them.
+  void setExtraGeoms(std::vector<mjvGeom> geoms) { extraGeoms_ = std::move(geoms); }
 
  private:
   Image draw(const std::vector<std::string>& overlayLines);  // scene_ filled: GL work, pixels
@@ -161,6 +165,7 @@ class OffscreenRenderer {
   mjrContext con_;
   std::vector<unsigned char> scratch_;  // bottom-up pixels from mjr_readPixels
   RenderStageTimes last_, total_;
+  std::vector<mjvGeom> extraGeoms_;  // decorations drawn after every frame's geoms
 };
 
 }  // namespace tangle::render
