@@ -4,6 +4,7 @@ set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 # ompl-demos (ompl_benchmark_statistics) and python3-matplotlib (box plots): tangle-bench.
+# slurm-wlm + munge: the single-node Slurm of ctest -L cluster (scripts/slurm-local.sh).
 apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config git \
   libmujoco-dev libqhull-dev \
@@ -12,4 +13,5 @@ apt-get install -y --no-install-recommends \
   libosmesa6-dev libpng-dev ffmpeg \
   libgtest-dev libgmock-dev libbenchmark-dev \
   ompl-demos python3-matplotlib \
+  slurm-wlm munge \
   clang-14 libclang-rt-14-dev  # libFuzzer + sanitizer runtimes for scripts/fuzz.sh
