@@ -20,3 +20,8 @@ add_executable(bench_replan bench_replan.cpp)
 tangle_target_defaults(bench_replan)
 target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(bench_replan PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# bench/slurm: job arrays for tangle-bench on Slurm (shards, sbatch script, submit, wait,
+# resubmit; docs/cluster.md). Uses none of tangle_bench.cpp's internals.
+add_library(tangle_bench_slurm STATIC slurm.cpp)
+tangle_target_defaults(tangle_bench_slurm)

@@ -13,6 +13,9 @@ foreach(src ${TANGLE_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
     nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)
+  if(name STREQUAL "test_slurm" OR name STREQUAL "test_cluster")
+    target_link_libraries(${name} PRIVATE tangle_bench_slurm)
+  endif()
   # ctest -L regression: the CI-sized success-rate and physics gates; ctest -L bench: tangle-bench.
   set(label unit)
   if(name STREQUAL "test_regression" OR name STREQUAL "test_physics")
