@@ -1,6 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The single-node Slurm of ctest -L cluster (scripts/slurm-local.sh): one folder per build tree,
+# short (munged's socket path) and fixed, so a cluster left by a killed run is found and cleared.
+# Exit code 77 (not root, no slurm-wlm) marks start/stop skipped; the tests then skip themselves.
+string(MD5 TANGLE_BUILD_HASH "${CMAKE_BINARY_DIR}")
+string(SUBSTRING "${TANGLE_BUILD_HASH}" 0 10 TANGLE_BUILD_HASH)
+set(TANGLE_SLURM_TEST_DIR "/tmp/tangle-slurm-${TANGLE_BUILD_HASH}")
+add_test(NAME cluster.start COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-local.sh start ${TANGLE_SLURM_TEST_DIR})
+add_test(NAME cluster.stop COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-local.sh stop ${TANGLE_SLURM_TEST_DIR})
+set_tests_properties(cluster.start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 180)
+set_tests_properties(cluster.stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 180)
+
 # One executable per tests/test_*.cpp; each links every library (the test decides what it uses).
 file(GLOB TANGLE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${TANGLE_TEST_SOURCES})
@@ -23,5 +34,11 @@ foreach(src ${TANGLE_TEST_SOURCES})
   elseif(name STREQUAL "test_bench")
     set(label bench)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  if(name STREQUAL "test_cluster")
+    # ctest -L cluster: bench/slurm on a real single-node Slurm, started and stopped below.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cluster
+      FIXTURES_REQUIRED slurm_cluster ENVIRONMENT "TANGLE_SLURM_DIR=${TANGLE_SLURM_TEST_DIR}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  endif()
 endforeach()
