@@ -178,6 +178,9 @@ SlurmdLogFile=$D/log/slurmd.log
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SchedulerType=sched/backfill
+# Stock Slurm may hold a batch job up to 3 s before scheduling it (batch_sched_delay), on every
+# wave of an array: 26 s instead of 11 s for 20 trivial tasks two at a time here (docs/cluster.md).
+SchedulerParameters=batch_sched_delay=0
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
