@@ -516,6 +516,11 @@ std::string submit(const ArrayJob& job, const std::vector<int>& only, const std:
   return id;
 }
 
+std::string resubmitCommand(const ArrayJob& job, const std::vector<int>& tasks) {
+  const std::string cap = job.maxRunning > 0 ? "%" + std::to_string(job.maxRunning) : "";
+  return "sbatch --array=" + formatTaskList(normalized(tasks, job)) + cap + " " + shellQuote(scriptPath(job.dir).string());
+}
+
 std::vector<QueueEntry> parseQueue(const std::string& squeueOutput) {
   std::vector<QueueEntry> entries;
   for (const std::string& raw : split(squeueOutput, '\n')) {

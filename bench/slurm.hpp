@@ -134,6 +134,10 @@ std::string parseJobId(const std::string& sbatchOutput);
 std::string submit(const ArrayJob& job, const std::vector<int>& only = {},
                    const std::string& sbatch = "sbatch");
 
+// The command that runs `tasks` of the job again by hand, e.g. "sbatch --array=3,5%2 DIR/job.sh"
+// (what submit(job, tasks) does, without its bookkeeping).
+std::string resubmitCommand(const ArrayJob& job, const std::vector<int>& tasks);
+
 // One line of `squeue --array --noheader --format=%F|%K|%T|%r`.
 struct QueueEntry {
   std::string jobId;  // the array job id (%F)

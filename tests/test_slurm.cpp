@@ -366,6 +366,8 @@ TEST(SlurmSubmit, CallsSbatchAndResubmitsOnlyTheGivenTasks) {
   EXPECT_NE(log.find(" job 42 tasks 1-4%2\n"), std::string::npos) << log;
   EXPECT_NE(log.find(" job 42 tasks 2,4%2\n"), std::string::npos) << log;
 
+  EXPECT_EQ(sl::resubmitCommand(j, {4, 2}), "sbatch --array=2,4%2 " + (j.dir / "job.sh").string());
+
   EXPECT_NE(inputError([&] { sl::submit(j, {5}, fake.string()); }).find("task 5 is not one of the job's tasks 1-4"),
             std::string::npos);
 
