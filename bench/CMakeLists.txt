@@ -25,3 +25,8 @@ target_link_libraries(bench_replan PRIVATE tangle_planner tangle_sim CLI11::CLI1
 # resubmit; docs/cluster.md). Uses none of tangle_bench.cpp's internals.
 add_library(tangle_bench_slurm STATIC slurm.cpp)
 tangle_target_defaults(tangle_bench_slurm)
+
+# bench_slurm: the fixed overhead of the Slurm path (submit -> all tasks done; docs/cluster.md).
+add_executable(bench_slurm bench_slurm.cpp)
+tangle_target_defaults(bench_slurm)
+target_link_libraries(bench_slurm PRIVATE tangle_bench_slurm CLI11::CLI11)
