@@ -31,8 +31,18 @@ int sh(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+const fs::path kRoot = fs::temp_directory_path() / ("tangle_slurm_test_" + std::to_string(::getpid()));
+
+// Removes this process's scratch folder when the tests are done.
+struct RemoveRoot {
+  ~RemoveRoot() {
+    std::error_code ec;
+    fs::remove_all(kRoot, ec);
+  }
+} removeRoot;
+
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tangle_slurm_test_" + std::to_string(::getpid())) / name;
+  const fs::path d = kRoot / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
