@@ -21,8 +21,8 @@ foreach(src ${TANGLE_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     TANGLE_BINARY="$<TARGET_FILE:tangle>" TANGLE_BUILD_DIR="${CMAKE_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE tangle_sim tangle_planner tangle_modelgen tangle_render
-    nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tangle_sim tangle_plan tangle_exec tangle_planner tangle_modelgen
+    tangle_render tangle_bench_lib nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(${name} tangle)
   if(name STREQUAL "test_slurm" OR name STREQUAL "test_cluster")
     target_link_libraries(${name} PRIVATE tangle_bench_slurm)
@@ -42,3 +42,10 @@ foreach(src ${TANGLE_TEST_SOURCES})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
   endif()
 endforeach()
+
+# The include graph against the CMake target graph (scripts/layers.py configures a scratch tree);
+# the link side is the layer_check_* programs of the top-level CMakeLists.txt.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layers.IncludesFollowTheTargetGraph
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/layers.py check --cmake ${CMAKE_COMMAND})
+set_tests_properties(Layers.IncludesFollowTheTargetGraph PROPERTIES LABELS unit TIMEOUT 300)
