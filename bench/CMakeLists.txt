@@ -6,18 +6,22 @@ add_executable(bench_ring bench_ring.cpp)
 tangle_target_defaults(bench_ring)
 target_link_libraries(bench_ring PRIVATE tangle_object CLI11::CLI11)
 
-# tangle-bench's parts: the run list's child processes (runner), statistics, and the writers of
-# its outputs, which work the same on results read back from results.json.
+# tangle-bench's parts: the campaign (scenarios, run list), the run list's child processes
+# (runner), statistics, the writers of its outputs (which work the same on results read back from
+# results.json), merging shards, and the campaign as a Slurm job array.
 add_library(tangle_bench_lib
   text.cpp
   results.cpp
   machine.cpp
   runner.cpp
   stats.cpp
-  writers.cpp)
+  writers.cpp
+  campaign.cpp
+  merge.cpp
+  slurm_campaign.cpp)
 tangle_target_defaults(tangle_bench_lib)
 target_include_directories(tangle_bench_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(tangle_bench_lib PUBLIC tangle_plan tangle_sim nlohmann_json::nlohmann_json)
+target_link_libraries(tangle_bench_lib PUBLIC tangle_plan tangle_sim tangle_scenario tangle_bench_slurm nlohmann_json::nlohmann_json)
 
 # tangle-bench: Table I, one `tangle solve` child process per run (needs tangle and bench_ring
 # next to it in build/bin; bench/plot_times.py draws the box plots).
@@ -35,7 +39,7 @@ target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(bench_replan PRIVATE tangle_manipulation tangle_exec CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # bench/slurm: job arrays for tangle-bench on Slurm (shards, sbatch script, submit, wait,
-# resubmit; docs/cluster.md). Uses none of tangle_bench.cpp's internals.
+# resubmit; docs/cluster.md). Knows nothing of the benchmark's results.
 add_library(tangle_bench_slurm STATIC slurm.cpp)
 tangle_target_defaults(tangle_bench_slurm)
 

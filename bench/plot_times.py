@@ -4,7 +4,8 @@
     python3 bench/plot_times.py DIR/results.csv DIR/times    -> DIR/times.png, DIR/times.svg
 
 Solved runs make the boxes (each run is also drawn as a dot); failed runs are counted in the
-labels. Every box's SVG group has the id "box-<problem>-<strategy>". Exit 3 when matplotlib is
+labels. One box per group (the csv's `group`: a built-in problem's key, or the family of scenario
+files, i.e. their folder's name) and strategy; its SVG group has the id "box-<group>-<strategy>". Exit 3 when matplotlib is
 missing (tangle-bench reports that and carries on).
 """
 import csv
@@ -29,6 +30,8 @@ def main(csv_path, prefix):
     if not rows:
         sys.stderr.write("plot_times.py: %s has no runs\n" % csv_path)
         return 1
+    for r in rows:  # results.csv of older versions has no group column: one box per problem
+        r["problem"] = r.get("group") or r["problem"]
     problems, strategies = [], []
     for r in rows:
         if r["problem"] not in problems:

@@ -11,6 +11,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 namespace jio = plan::json_io;
 
+json scenarioToJson(const ScenarioEntry& s) {
+  return {{"key", s.key},           {"name", s.name},       {"family", s.family}, {"file", s.path},
+          {"sha256", s.sha256},     {"builtin", s.builtin}, {"time_limit", s.timeLimit}};
+}
+
 std::vector<std::string> strategiesOf(const Options& o) {
   if (o.strategy == "both") return {"lazy", "eager"};
   return {o.strategy};
@@ -47,6 +52,8 @@ json runToJson(const RunResult& r, const std::string& outDir) {
   const plan::SolveReport& s = r.solve;
   json j = {{"problem", r.problem},
             {"problem_name", r.problemName},
+            {"family", r.family},
+            {"builtin", r.builtin},
             {"strategy", r.strategy},
             {"seed", r.seed},
             {"scenario", r.scenario},
@@ -66,6 +73,9 @@ json runToJson(const RunResult& r, const std::string& outDir) {
             {"backtracks", s.backtracks},
             {"samples", s.samples},
             {"motion_seconds", s.motionSeconds},
+            {"host", r.host},
+            {"cpu_model", r.cpuModel},
+            {"commit", r.commit},
             {"physics", nullptr}};
   if (r.signal) j["signal"] = r.signal;
   if (r.executed)
@@ -88,6 +98,12 @@ RunResult runFromJson(const json& j, const std::string& outDir, const std::strin
   RunResult r;
   r.problem = str("problem");
   r.problemName = str("problem_name");
+  // Written since scenario files became inputs; older results hold built-ins only.
+  r.family = j.contains("family") ? str("family") : r.problemName;
+  r.builtin = j.contains("builtin") ? flag("builtin") : true;
+  r.host = j.contains("host") ? str("host") : "";
+  r.cpuModel = j.contains("cpu_model") ? str("cpu_model") : "";
+  r.commit = j.contains("commit") ? str("commit") : "";
   r.strategy = str("strategy");
   r.seed = static_cast<std::uint64_t>(jio::integer(get(j, "seed", at + ".seed"), where, at + ".seed"));
   r.scenario = str("scenario");
@@ -126,8 +142,9 @@ RunResult runFromJson(const json& j, const std::string& outDir, const std::strin
 
 BenchResults readResults(const std::string& path) {
   const json j = jio::readFile(path, "the benchmark results");
-  if (!j.is_object() || j.value("format", std::string()) != "tangle-bench")
-    throw InputError(path, "format", "not a tangle-bench results.json");
+  const std::string format = j.is_object() ? j.value("format", std::string()) : "";
+  if (format != "tangle-bench" && format != "tangle-bench-shard")
+    throw InputError(path, "format", "not a tangle-bench results.json or shard.json");
   BenchResults b;
   b.outDir = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
   const auto get = [&](const json& obj, const std::string& key, const std::string& at) -> const json& {
@@ -144,6 +161,7 @@ BenchResults readResults(const std::string& path) {
   b.machine = Machine::fromJson(get(j, "machine", "machine"));
   const json& o = get(j, "options", "options");
   b.options.problems = strings(get(o, "problems", "options.problems"), "options.problems");
+  b.options.inputs = o.contains("inputs") ? strings(o["inputs"], "options.inputs") : b.options.problems;
   b.options.runs = static_cast<int>(jio::integer(get(o, "runs", "options.runs"), path, "options.runs"));
   b.options.seed = static_cast<std::uint64_t>(jio::integer(get(o, "seed", "options.seed"), path, "options.seed"));
   b.options.strategy = jio::string(get(o, "strategy", "options.strategy"), path, "options.strategy");
@@ -159,6 +177,33 @@ BenchResults readResults(const std::string& path) {
   const json& runs = get(j, "runs", "runs");
   if (!runs.is_array()) throw InputError(path, "runs", "expected an array");
   for (size_t i = 0; i < runs.size(); ++i) b.runs.push_back(runFromJson(runs[i], b.outDir, path, jio::indexed("runs", i)));
+  if (j.contains("scenarios")) {
+    const json& sc = j["scenarios"];
+    if (!sc.is_array()) throw InputError(path, "scenarios", "expected an array");
+    for (size_t i = 0; i < sc.size(); ++i) {
+      const std::string at = jio::indexed("scenarios", i);
+      const json& e = sc[i];
+      if (!e.is_object()) throw InputError(path, at, "expected an object");
+      const auto str = [&](const std::string& k) { return jio::string(get(e, k, at + "." + k), path, at + "." + k); };
+      ScenarioEntry s;
+      s.key = str("key");
+      s.name = str("name");
+      s.family = str("family");
+      s.path = str("file");
+      s.sha256 = str("sha256");
+      s.builtin = jio::boolean(get(e, "builtin", at + ".builtin"), path, at + ".builtin");
+      s.timeLimit = jio::number(get(e, "time_limit", at + ".time_limit"), path, at + ".time_limit");
+      b.scenarios.push_back(std::move(s));
+    }
+  }
+  if (format == "tangle-bench-shard") {
+    b.shard = get(j, "shard", "shard");
+    for (const char* k : {"index", "count", "runs_total"})
+      if (!b.shard.is_object() || !b.shard.contains(k) || !b.shard[k].is_number_integer() || b.shard[k].get<long>() < 1)
+        throw InputError(path, std::string("shard.") + k, "expected a positive integer");
+  }
+  b.merged = j.value("merged", json());
+  b.slurm = j.value("slurm", json());
   b.baselines = j.value("baselines", json());
   if (b.baselines.is_object()) b.baselineTable = b.baselines.value("table", std::string());
   return b;

@@ -13,7 +13,10 @@
 namespace tangle::bench {
 
 struct Options {
-  std::vector<std::string> problems{"all"};
+  // --problems as given (built-in names, "all", scenario files, folders; paths made absolute)
+  // and the scenario keys they expand to (bench/campaign.hpp), in order.
+  std::vector<std::string> inputs{"all"};
+  std::vector<std::string> problems;
   int runs = 5;
   std::uint64_t seed = 1;
   std::string strategy = "lazy";  // lazy, eager or both
@@ -35,9 +38,20 @@ struct Machine {
   std::string line() const;  // "Machine: ..." under the table
 };
 
+// One scenario of a campaign. Built-in: key "takeout", name and family "TakeOut". A file
+// DIR/changehole/changehole-3.yaml: key and name "changehole-3", family "changehole" (the table
+// has one row per family and strategy; the OMPL logs one experiment per key).
+struct ScenarioEntry {
+  std::string key, name, family, path, sha256;  // path absolute; sha256 of the file's bytes
+  bool builtin = false;
+  double timeLimit = 30;  // the scenario's own (planning.time_limit)
+  bool operator==(const ScenarioEntry&) const = default;
+};
+
 // One `tangle solve` (and `tangle execute`) child.
 struct RunSpec {
-  std::string problem, problemName, strategy, scenario, dir, name;
+  std::string problem, problemName, family, strategy, scenario, dir, name;  // problem: the scenario key
+  bool builtin = false;
   std::uint64_t seed = 1;
   double scenarioTimeLimit = 30;
 };
@@ -50,6 +64,8 @@ struct RunResult : RunSpec {
   int exitCode = -1, signal = 0;
   double wall = 0, cpu = 0;
   plan::SolveReport solve;
+  // where it ran (results.json; a merge of shards from several nodes keeps each run's own)
+  std::string host, cpuModel, commit;
   // tangle execute
   bool executed = false, physicsPassed = false;
   int execExitCode = -1;
@@ -64,7 +80,11 @@ struct BenchResults {
   Options options;
   bool executeAvailable = false;
   double benchSeconds = 0;
+  std::vector<ScenarioEntry> scenarios;
   std::vector<RunResult> runs;
+  nlohmann::json shard;   // a shard folder's shard.json: {"index", "count", "runs_total"}; else null
+  nlohmann::json merged;  // a merge's shards: [{dir, index, command_line, host, bench_seconds}]; else null
+  nlohmann::json slurm;   // the --slurm job: ids, tasks, cap, submit -> merged seconds; else null
   nlohmann::json baselines;  // bench_ring's command, exit, time and table; null without --baselines
   std::string baselineTable;
 
@@ -75,8 +95,10 @@ struct BenchResults {
 nlohmann::json runToJson(const RunResult& r, const std::string& outDir);
 RunResult runFromJson(const nlohmann::json& j, const std::string& outDir, const std::string& where,
                       const std::string& field);
-// results.json (bench/writers.hpp writes it) read back; its folder becomes outDir. Throws
-// InputError naming the file and the field.
+// results.json or a shard's shard.json (bench/writers.hpp writes both) read back; its folder
+// becomes outDir. Throws InputError naming the file and the field.
 BenchResults readResults(const std::string& path);
+
+nlohmann::json scenarioToJson(const ScenarioEntry& s);
 
 }  // namespace tangle::bench

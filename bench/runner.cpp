@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench/campaign.hpp"
 #include "bench/text.hpp"
 #include "plan/report.hpp"
 
@@ -242,8 +244,14 @@ json runBaselines(const Options& o, const std::string& benchRing, const std::str
     std::fprintf(stderr, "tangle-bench: no bench_ring next to tangle-bench (%s); baselines skipped\n", benchRing.c_str());
     return nullptr;
   }
-  std::string list;
-  for (const auto& p : o.problems) list += (list.empty() ? "" : ",") + p;
+  std::string list;  // bench_ring knows the built-in problems only
+  for (const auto& p : o.problems)
+    if (std::find(builtinProblems().begin(), builtinProblems().end(), p) != builtinProblems().end())
+      list += (list.empty() ? "" : ",") + p;
+  if (list.empty()) {
+    std::fprintf(stderr, "tangle-bench: --baselines: bench_ring runs the built-in problems only; none given, skipped\n");
+    return nullptr;
+  }
   std::vector<std::string> argvRing{benchRing, "--problems", list, "--runs", std::to_string(o.runs), "--seed",
                                     std::to_string(o.seed), "--out", out + "/baselines.md"};
   if (o.timeLimit > 0) {
@@ -252,13 +260,14 @@ json runBaselines(const Options& o, const std::string& benchRing, const std::str
   }
   std::string cmd;
   for (const auto& a : argvRing) cmd += (cmd.empty() ? "" : " ") + a;
-  std::fprintf(stderr, "tangle-bench: baselines: %s (log: %s/baselines.log)\n", cmd.c_str(), out.c_str());
+  std::fprintf(stderr, "tangle-bench: baselines: %s (log: %s/logs/baselines.log)\n", cmd.c_str(), out.c_str());
   const auto t0 = Clock::now();
-  const Exit e = runToEnd(argvRing, out + "/baselines.log");
+  fs::create_directories(out + "/logs");  // not beside the OMPL logs (DIR/*.log)
+  const Exit e = runToEnd(argvRing, out + "/logs/baselines.log");
   const double secsRing = std::chrono::duration<double>(Clock::now() - t0).count();
   const std::string table = e.code == 0 ? readText(out + "/baselines.md") : "";
   if (e.code != 0)
-    std::fprintf(stderr, "tangle-bench: bench_ring failed (exit %d); see %s/baselines.log\n", e.code, out.c_str());
+    std::fprintf(stderr, "tangle-bench: bench_ring failed (exit %d); see %s/logs/baselines.log\n", e.code, out.c_str());
   return {{"command", argvRing}, {"exit_code", e.code}, {"wall_time", secsRing}, {"table", table}};
 }
 

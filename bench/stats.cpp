@@ -1,6 +1,7 @@
 #include "bench/stats.hpp"
 
 #include <algorithm>
+#include <set>
 
 namespace tangle::bench {
 
@@ -31,19 +32,27 @@ Stats stats(const std::vector<double>& v) {
 }
 
 std::vector<Group> groups(const std::vector<RunResult>& runs, const Options& o) {
+  std::vector<std::pair<bool, std::string>> families;  // (built-in, family), first seen first
+  for (const RunResult& r : runs)
+    if (std::find(families.begin(), families.end(), std::pair{r.builtin, r.family}) == families.end())
+      families.emplace_back(r.builtin, r.family);
   std::vector<Group> gs;
-  for (const auto& p : o.problems)
+  for (const auto& [builtin, family] : families)
     for (const auto& s : strategiesOf(o)) {
       Group g;
-      g.problem = p;
+      g.problemName = family;
+      g.builtin = builtin;
       g.strategy = s;
+      std::set<std::string> files;
       for (const RunResult& r : runs)
-        if (r.problem == p && r.strategy == s) {
-          g.problemName = r.problemName;
+        if (r.builtin == builtin && r.family == family && r.strategy == s) {
+          g.problem = builtin ? r.problem : family;
+          files.insert(r.problem);
           g.all.push_back(&r);
           if (r.success) g.ok.push_back(&r);
         }
-      gs.push_back(std::move(g));
+      g.scenarios = static_cast<int>(files.size());
+      if (!g.all.empty()) gs.push_back(std::move(g));
     }
   return gs;
 }
@@ -58,6 +67,9 @@ json groupSummary(const Group& g, bool execute) {
   const Stats s = solveTimes(g);
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json j = {{"problem", g.problem},
+            {"family", g.problemName},
+            {"builtin", g.builtin},
+            {"scenarios", g.scenarios},
             {"strategy", g.strategy},
             {"runs", g.all.size()},
             {"successes", g.ok.size()},

@@ -26,11 +26,16 @@ double meanOf(const std::vector<const RunResult*>& rs, F f) {
   return s / static_cast<double>(rs.size());
 }
 
+// A table row: the runs of one family (a built-in problem, or the scenario files of one folder)
+// and one strategy. problem: the built-in's key ("takeout"), else the family; problemName: what
+// the row shows (the built-in's name "TakeOut", else the family).
 struct Group {
   std::string problem, problemName, strategy;
+  bool builtin = false;
+  int scenarios = 0;                      // distinct scenario files among the runs
   std::vector<const RunResult*> all, ok;  // every run, the solved ones
 };
-// In the order of o.problems, then strategiesOf(o).
+// Families in the order their first run appears, then strategiesOf(o).
 std::vector<Group> groups(const std::vector<RunResult>& runs, const Options& o);
 // Total solve times of the solved runs.
 Stats solveTimes(const Group& g);

@@ -73,7 +73,9 @@ std::string runsTable(const BenchResults& b) {
     char solved[64];
     std::snprintf(solved, sizeof solved, "%zu/%zu (%.0f %%)", g.ok.size(), g.all.size(),
                   g.all.empty() ? 0.0 : 100.0 * static_cast<double>(g.ok.size()) / static_cast<double>(g.all.size()));
-    t << "| " << (first ? g.problemName : "") << " | " << g.strategy << " | " << g.all.size() << " | " << solved
+    const std::string label =
+        g.builtin ? g.problemName : g.problemName + " (" + std::to_string(g.scenarios) + " scenario file" + (g.scenarios == 1 ? ")" : "s)");
+    t << "| " << (first ? label : "") << " | " << g.strategy << " | " << g.all.size() << " | " << solved
       << " | " << secs(s.mean) << " | " << secs(s.stddev) << " | " << secs(s.median) << " | " << secs(s.p95) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.ringPlanning; })) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.graspSearch; })) << " | "
@@ -92,7 +94,7 @@ std::string runsTable(const BenchResults& b) {
     }
     const PaperRow* p = nullptr;
     for (const auto& row : kPaper)
-      if (g.problem == row.key) p = &row;
+      if (g.builtin && g.problem == row.key) p = &row;
     if (first && p)
       t << " " << kPaperRuns << "/" << kPaperRuns << " (100 %) | " << secs(p->mean) << " | " << secs(p->stddev) << " | "
         << p->graspSwitches << " |\n";
@@ -155,7 +157,7 @@ std::string csv(const BenchResults& b) {
   std::ostringstream c;
   c << "problem,strategy,seed,success,failed_phase,failure,exit_code,time_total,time_ring_planning,time_grasp_search,"
        "time_arm_planning,time_simplification,wall_time,cpu_time,grasp_switches,arm_planning_calls,grasps_evaluated,"
-       "backtracks,samples,motion_seconds,physics_passed,run_dir\n";
+       "backtracks,samples,motion_seconds,physics_passed,run_dir,group\n";
   for (const RunResult& r : b.runs) {
     c << r.problem << "," << r.strategy << "," << r.seed << "," << (r.success ? 1 : 0) << "," << r.failedPhase << ","
       << csvField(oneLine(r.failure)) << "," << (r.signal ? -r.signal : r.exitCode) << "," << fmt("%.9g", r.solve.time.total)
@@ -163,17 +165,21 @@ std::string csv(const BenchResults& b) {
       << fmt("%.9g", r.solve.time.simplification) << "," << fmt("%.6f", r.wall) << "," << fmt("%.6f", r.cpu) << "," << r.solve.graspSwitches
       << "," << r.solve.armPlanningCalls << "," << r.solve.graspsEvaluated << "," << r.solve.backtracks << "," << r.solve.samples << ","
       << fmt("%.9g", r.solve.motionSeconds) << "," << (execute && r.executed ? (r.physicsPassed ? "1" : "0") : "") << ","
-      << csvField(r.dir) << "\n";
+      << csvField(r.dir) << "," << csvField(r.builtin ? r.problem : r.family) << "\n";
   }
   return c.str();
 }
 
 json resultsJson(const BenchResults& b) {
   const Options& o = b.options;
-  json results = {{"format", "tangle-bench"}, {"version", 1}, {"command", b.command}, {"command_line", b.commandLine},
+  json results = {{"format", b.shard.is_null() ? "tangle-bench" : "tangle-bench-shard"},
+                  {"version", 1},
+                  {"command", b.command},
+                  {"command_line", b.commandLine},
                   {"machine", b.machine.toJson()},
                   {"options",
-                   {{"problems", o.problems},
+                   {{"inputs", o.inputs},
+                    {"problems", o.problems},
                     {"runs", o.runs},
                     {"seed", o.seed},
                     {"strategy", o.strategy},
@@ -183,6 +189,12 @@ json resultsJson(const BenchResults& b) {
                     {"execute_available", b.executeAvailable},
                     {"baselines", o.baselines}}},
                   {"bench_seconds", b.benchSeconds}};
+  json scenarios = json::array();
+  for (const ScenarioEntry& e : b.scenarios) scenarios.push_back(scenarioToJson(e));
+  results["scenarios"] = scenarios;
+  if (!b.shard.is_null()) results["shard"] = b.shard;
+  if (!b.merged.is_null()) results["merged"] = b.merged;
+  if (!b.slurm.is_null()) results["slurm"] = b.slurm;
   json summary = json::array();
   for (const Group& g : groups(b.runs, o)) summary.push_back(groupSummary(g, b.executed()));
   results["summary"] = summary;
@@ -212,8 +224,13 @@ std::string omplLog(const BenchResults& b, const std::string& problem) {
   std::ostringstream l;
   l << "OMPL version " << m.ompl << "\n";
   l << "Experiment " << any.problemName << "\n";
-  l << "4 experiment properties\n";
+  std::string sha;
+  for (const ScenarioEntry& e : b.scenarios)
+    if (e.key == problem) sha = e.sha256;
+  l << "6 experiment properties\n";
   l << "scenario TEXT = " << any.scenario << "\n";
+  l << "scenario_sha256 TEXT = " << sha << "\n";
+  l << "family TEXT = " << any.family << "\n";
   l << "tangle_commit TEXT = " << m.commit << (m.dirty ? "+dirty" : "") << "\n";
   l << "mujoco_version TEXT = " << m.mujoco << "\n";
   l << "jobs INTEGER = " << o.jobs << "\n";
@@ -278,10 +295,13 @@ bool plotTimes(const std::string& dir) {
                                               : std::vector<std::string>{"/usr/bin/env", "python3"};
   std::vector<std::string> plot = python;
   plot.insert(plot.end(), {script, dir + "/results.csv", dir + "/times"});
-  const Exit e = runToEnd(plot, dir + "/plot.log");
+  // Not DIR/plot.log: DIR/*.log are the OMPL logs, for `ompl_benchmark_statistics DIR/*.log`.
+  fs::create_directories(fs::path(dir) / "logs");
+  const std::string log = dir + "/logs/plot.log";
+  const Exit e = runToEnd(plot, log);
   if (e.code != 0)
     std::fprintf(stderr, "tangle-bench: no plots (%s exited %d): %s\n", script.c_str(), e.code,
-                 oneLine(readText(dir + "/plot.log")).substr(0, 300).c_str());
+                 oneLine(readText(log)).substr(0, 300).c_str());
   return e.code == 0;
 }
 

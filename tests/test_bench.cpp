@@ -1,7 +1,9 @@
 // tangle-bench end to end (ctest -L bench): two problems x 2 seeds with 2 jobs, then the same with
 // 1 job. Checks results.json / results.csv carry every run and field, the OMPL benchmark logs
 // convert with ompl_benchmark_statistics into an SQLite database that holds the runs, the box
-// plots exist and are real, and that --jobs changes no plan.json by a single byte.
+// plots exist and are real, that --jobs changes no plan.json by a single byte, that three shards
+// merged give the same outputs as the one run (timings and machine fields aside), and that
+// scenario files and folders are benchmarked like the built-in problems.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +19,7 @@
 #include <vector>
 #include "bench/results.hpp"
 #include "bench/writers.hpp"
+#include "tests/bench_compare.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -121,8 +124,9 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
     std::printf("ompl_benchmark_statistics not installed (Debian: ompl-demos): OMPL-log check skipped\n");
   } else {
     const fs::path db = a / "x.db";
-    ASSERT_EQ(sh(python() + " " + script + " " + (a / "takeout.log").string() + " " + (a / "changehole.log").string() +
-                 " -d " + db.string() + " > " + root.string() + "/stats.log 2>&1"),
+    // DIR/*.log, as docs/benchmark.md says: only OMPL logs sit there (tool logs are in DIR/logs).
+    ASSERT_EQ(sh(python() + " " + script + " " + a.string() + "/*.log -d " + db.string() + " > " + root.string() +
+                 "/stats.log 2>&1"),
               0)
         << slurp(root / "stats.log");
     const std::string q =
@@ -137,7 +141,7 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
 
   // Box plots: a real PNG and an SVG with one box per problem.
   if (!fs::exists(a / "times.png")) {
-    std::printf("no plots (matplotlib missing?): %s\n", slurp(a / "plot.log").c_str());
+    std::printf("no plots (matplotlib missing?): %s\n", slurp(a / "logs" / "plot.log").c_str());
   } else {
     const std::string png = slurp(a / "times.png");
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -167,12 +171,108 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
       EXPECT_FALSE(pa.empty()) << run;
       EXPECT_TRUE(pa == pb) << run << " differs between --jobs 2 and --jobs 1";
     }
+
+  // Three shards (their runs one at a time, in any order) merged: the outputs of the one run.
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path s = root / ("shard" + std::to_string(k));
+    ASSERT_EQ(sh(kBench + args + "--jobs 2 --shard " + std::to_string(k) + "/3 --out " + s.string() + " > " +
+                 root.string() + "/shard.out 2> " + root.string() + "/shard.err"),
+              0)
+        << slurp(root / "shard.err");
+    EXPECT_FALSE(fs::exists(s / "table.md"));  // a shard's part alone is no table
+    shards += " " + s.string();
+  }
+  const fs::path m = root / "merged";
+  ASSERT_EQ(sh(kBench + " merge" + shards + " --out " + m.string() + " > " + root.string() + "/merge.out 2> " +
+               root.string() + "/merge.err"),
+            0)
+      << slurp(root / "merge.err");
+  EXPECT_EQ(slurp(root / "merge.out"), slurp(m / "table.md"));
+  EXPECT_EQ(benchcompare::results(m), benchcompare::results(a));
+  EXPECT_EQ(benchcompare::table(m), benchcompare::table(a));
+  EXPECT_EQ(benchcompare::csv(m), benchcompare::csv(a));
+  for (const auto& p : kProblems) EXPECT_EQ(benchcompare::omplLog(m / (p + ".log")), benchcompare::omplLog(a / (p + ".log"))) << p;
+  EXPECT_TRUE(fs::exists(m / "times.svg") == fs::exists(a / "times.svg"));
+  for (const auto& p : kProblems)
+    for (int seed : {3, 4}) {
+      const std::string run = "runs/" + p + "-lazy-" + std::to_string(seed) + "/plan.json";
+      EXPECT_TRUE(slurp(m / run) == slurp(a / run)) << run << " differs between the shards and the one run";
+    }
+  const json merged = json::parse(slurp(m / "results.json"));
+  ASSERT_EQ(merged["merged"].size(), 3u);
+  for (const auto& r : merged["runs"]) {
+    EXPECT_EQ(r["commit"], merged["machine"]["git_commit"]);
+    EXPECT_FALSE(r["host"].get<std::string>().empty());
+    EXPECT_FALSE(r["cpu_model"].get<std::string>().empty());
+  }
+  // Merging refuses: a shard left out (its runs listed), a shard of other options.
+  const auto mergeFails = [&](const std::string& dirs, const std::string& want) {
+    const fs::path err = root / "merge-bad.err";
+    EXPECT_EQ(sh(kBench + " merge" + dirs + " --out " + (root / "bad").string() + " > /dev/null 2> " + err.string()), 2) << dirs;
+    const std::string text = slurp(err);
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+    EXPECT_NE(text.find(want), std::string::npos) << text;
+  };
+  mergeFails(" " + (root / "shard1").string() + " " + (root / "shard3").string(),
+             "runs: 1 of 4 runs missing (shards not given: 2 of 3): takeout-lazy-4 (shard 2)");
+  json other = json::parse(slurp(root / "shard2" / "shard.json"));
+  other["options"]["execute"] = true;
+  testutil::writeFile(root / "shard2" / "shard.json", other.dump());
+  mergeFails(shards, (root / "shard2" / "shard.json").string() + ": options.execute: true here, false in ");
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+// Scenario files as inputs: a folder of two files is one family (one table row), each file its
+// own problem (name = file stem, its own OMPL log); a bad file stops everything before any run.
+TEST(Bench, ScenarioFolderIsOneFamily) {
+  const fs::path root = tmpRoot(), fam = root / "inst" / "holes";
+  fs::create_directories(fam);
+  std::string text = slurp(fs::path(TANGLE_SOURCE_DIR) / "scenarios" / "changehole.yaml");
+  const std::string src = TANGLE_SOURCE_DIR;
+  text = std::regex_replace(text, std::regex(": \\.\\./models/"), ": " + src + "/models/");
+  text = std::regex_replace(text, std::regex(": roadmaps/"), ": " + src + "/scenarios/roadmaps/");
+  testutil::writeFile(fam / "holes-1.yaml", text);
+  testutil::writeFile(fam / "holes-2.yaml", text);
+  const fs::path out = root / "o";
+  ASSERT_EQ(sh(kBench + " --problems " + (root / "inst").string() + " --runs 1 --seed 2 --out " + out.string() + " > " +
+               root.string() + "/t.out 2> " + root.string() + "/t.err"),
+            0)
+      << slurp(root / "t.err");
+  const std::string table = slurp(out / "table.md");
+  EXPECT_NE(table.find("| holes (2 scenario files) | lazy | 2 | 2/2 (100 %) |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("85.6"), std::string::npos) << "a family of files is not the paper's problem: " << table;
+  const json res = json::parse(slurp(out / "results.json"));
+  ASSERT_EQ(res["runs"].size(), 2u);
+  EXPECT_EQ(res["runs"][0]["problem_name"], "holes-1");
+  EXPECT_EQ(res["runs"][1]["family"], "holes");
+  EXPECT_EQ(res["scenarios"][0]["sha256"], res["scenarios"][1]["sha256"]);
+  EXPECT_EQ(res["scenarios"][0]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_NE(slurp(out / "holes-2.log").find("Experiment holes-2\n"), std::string::npos);
+  EXPECT_TRUE(res["runs"][0]["success"].get<bool>());
+  // Same file content, same seed: the same plan (apart from the file it names).
+  json p1 = json::parse(slurp(out / "runs/holes-1-lazy-2/plan.json")), p2 = json::parse(slurp(out / "runs/holes-2-lazy-2/plan.json"));
+  EXPECT_EQ(p1["scenario"], (fam / "holes-1.yaml").string());
+  p1.erase("scenario");
+  p2.erase("scenario");
+  EXPECT_TRUE(p1 == p2);
+
+  testutil::writeFile(fam / "holes-3.yaml", "name: broken\nproblem: NoSuch\n");
+  const fs::path out2 = root / "o2";
+  EXPECT_EQ(sh(kBench + " --problems " + (root / "inst").string() + " --out " + out2.string() + " > /dev/null 2> " +
+               root.string() + "/bad.err"),
+            2);
+  const std::string err = slurp(root / "bad.err");
+  EXPECT_EQ(err.rfind("tangle-bench: " + (fam / "holes-3.yaml").string() + ": ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(out2 / "runs")) << "a run started before the inputs were checked";
   if (!HasFailure()) fs::remove_all(root);
 }
 
 TEST(Bench, BadInputIsOneLineAndExit2) {
   const fs::path root = tmpRoot();
-  for (const std::string bad : {"--problems takeout,nosuch", "--runs 0", "--time-limit -1", "--jobs 0", "--strategy fast"}) {
+  for (const std::string bad : {"--problems takeout,nosuch", "--runs 0", "--time-limit -1", "--jobs 0", "--strategy fast",
+                                "--shard 3/2", "--shard x", "--tasks 3", "--slurm --shard 1/2", "--slurm --time 1:2:3:4"}) {
     const fs::path err = root / "err.txt";
     EXPECT_EQ(sh(kBench + " " + bad + " --out " + (root / "o").string() + " > /dev/null 2> " + err.string()), 2) << bad;
     const std::string text = slurp(err);

@@ -6,16 +6,24 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <string>
+#include <tuple>
 
+#include "bench/campaign.hpp"
+#include "bench/merge.hpp"
 #include "bench/results.hpp"
+#include "bench/slurm.hpp"
 #include "bench/stats.hpp"
 #include "bench/text.hpp"
 #include "bench/writers.hpp"
 #include "sim/error.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace tangle::bench;
+using testutil::slurp;
 
 namespace {
 
@@ -24,6 +32,8 @@ RunResult run(const std::string& out, const std::string& problem, const std::str
   RunResult r;
   r.problem = problem;
   r.problemName = name;
+  r.family = name;
+  r.builtin = true;
   r.strategy = "lazy";
   r.scenario = "/src/scenarios/" + problem + ".yaml";
   r.scenarioTimeLimit = 30;
@@ -64,7 +74,16 @@ BenchResults made(const std::string& out) {
   b.machine.date = "2026-12-15T00:00:00Z";
   b.machine.loadStart = "1.00 1.00 1.00";
   b.machine.loadEnd = "2.00 1.50 1.00";
-  b.options.problems = {"takeout", "changehole"};
+  b.options.inputs = b.options.problems = {"takeout", "changehole"};
+  for (const auto& [key, name] : {std::pair{"takeout", "TakeOut"}, {"changehole", "ChangeHole"}}) {
+    ScenarioEntry e;
+    e.key = key;
+    e.name = e.family = name;
+    e.path = std::string("/src/scenarios/") + key + ".yaml";
+    e.sha256 = sha256Hex(e.path);  // any 64 hex digits
+    e.builtin = true;
+    b.scenarios.push_back(e);
+  }
   b.options.runs = 3;
   b.options.execute = true;
   b.options.out = out;
@@ -130,4 +149,213 @@ TEST(BenchWriters, ABrokenResultsFileNamesTheField) {
     EXPECT_EQ(e.field(), "runs[1].wall_time") << e.what();
   }
   fs::remove_all(dir);
+}
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tangle_bench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The runs of shard k/n of `full` as `tangle-bench --shard k/n --out dir` leaves them: shard.json
+// and a folder per run (holding a plan.json that names the run).
+void writeShard(const BenchResults& full, int k, int n, const fs::path& dir, const std::string& host) {
+  BenchResults s = full;
+  s.outDir = dir.string();
+  s.runs.clear();
+  s.machine.hostname = host;
+  s.shard = {{"index", k}, {"count", n}, {"runs_total", full.runs.size()}};
+  for (std::size_t i : tangle::slurm::shardPositions(full.runs.size(), {k, n})) {
+    RunResult r = full.runs[i];
+    r.dir = (dir / "runs" / r.name).string();
+    r.host = host;
+    fs::create_directories(r.dir);
+    writeFile(fs::path(r.dir) / "plan.json", "{\"run\": \"" + r.name + "\"}\n");
+    s.runs.push_back(r);
+  }
+  writeFile(dir / "shard.json", resultsJson(s).dump(1) + "\n");
+}
+
+std::vector<std::string> writeShards(const BenchResults& full, int n, const fs::path& root) {
+  std::vector<std::string> dirs;
+  for (int k = 1; k <= n; ++k) {
+    const fs::path dir = root / fs::path("s").concat(std::to_string(k));
+    writeShard(full, k, n, dir, std::string("node").append(std::to_string(k)));
+    dirs.push_back(dir.string());
+  }
+  return dirs;
+}
+
+// The merge's error: where (the shard file) and the field.
+std::pair<std::string, std::string> mergeError(const std::vector<std::string>& dirs, const fs::path& out) {
+  try {
+    mergeShards(dirs, out.string());
+  } catch (const tangle::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    return {e.where(), e.field() + " | " + what};
+  }
+  return {"", "merged"};
+}
+
+}  // namespace
+
+// Shards merged (given in any order) make exactly the outputs of the one run they came from:
+// same table, CSV, OMPL logs and results.json apart from the fields of where and how they ran.
+TEST(BenchMerge, ShardsMakeTheOneRunOutputs) {
+  const fs::path root = scratch("merge");
+  const BenchResults full = made((root / "m").string());
+  std::vector<std::string> dirs = writeShards(full, 4, root);
+  std::swap(dirs[0], dirs[2]);
+  const BenchResults m = mergeShards(dirs, (root / "m").string());
+  ASSERT_EQ(m.runs.size(), full.runs.size());
+  for (std::size_t i = 0; i < m.runs.size(); ++i) {
+    EXPECT_EQ(m.runs[i].name, full.runs[i].name) << i;
+    EXPECT_EQ(m.runs[i].dir, full.runs[i].dir) << i;
+    EXPECT_EQ(slurp(fs::path(m.runs[i].dir) / "plan.json"), "{\"run\": \"" + m.runs[i].name + "\"}\n");
+  }
+  EXPECT_EQ(m.machine.hostname, "node1, node2, node3, node4");
+  EXPECT_EQ(m.runs[1].host, "node2");  // each run keeps where it ran
+  ASSERT_TRUE(m.merged.is_array());
+  EXPECT_EQ(m.merged.size(), 4u);
+  EXPECT_DOUBLE_EQ(m.benchSeconds, 4 * full.benchSeconds);
+  BenchResults same = m;  // the fields that say where and how it ran, as the one run had them
+  same.machine = full.machine;
+  same.benchSeconds = full.benchSeconds;
+  same.merged = nullptr;
+  same.command = full.command;
+  same.commandLine = full.commandLine;
+  for (std::size_t i = 0; i < same.runs.size(); ++i) same.runs[i].host = full.runs[i].host;
+  EXPECT_EQ(markdownTable(same), markdownTable(full));
+  EXPECT_EQ(csv(same), csv(full));
+  for (const char* p : {"takeout", "changehole"}) EXPECT_EQ(omplLog(same, p), omplLog(full, p)) << p;
+  EXPECT_EQ(resultsJson(same), resultsJson(full));
+  fs::remove_all(root);
+}
+
+TEST(BenchMerge, RefusesShardsOfAnotherCampaignAndListsMissingRuns) {
+  const fs::path root = scratch("merge_bad");
+  const BenchResults full = made((root / "m").string());
+  const std::vector<std::string> dirs = writeShards(full, 3, root);
+  const std::string s2 = shardFile(dirs[1]);
+  const auto redoShard2 = [&](const std::function<void(BenchResults&)>& change) {
+    BenchResults other = full;
+    change(other);
+    writeShard(other, 2, 3, dirs[1], "node2");
+  };
+  redoShard2([](BenchResults& b) { b.machine.commit = "0123456789abcdef0123456789abcdef01234567"; });
+  EXPECT_EQ(mergeError(dirs, root / "m").first, s2);
+  EXPECT_EQ(mergeError(dirs, root / "m").second.rfind("machine.git_commit | ", 0), 0u) << mergeError(dirs, root / "m").second;
+  redoShard2([](BenchResults& b) { b.options.timeLimit = 5; });
+  EXPECT_EQ(mergeError(dirs, root / "m").second.rfind("options.time_limit | ", 0), 0u) << mergeError(dirs, root / "m").second;
+  redoShard2([](BenchResults& b) { b.scenarios[1].sha256 = sha256Hex("another file"); });
+  const auto [where, why] = mergeError(dirs, root / "m");
+  EXPECT_EQ(where, s2);
+  EXPECT_EQ(why.rfind("scenarios[1].sha256 | ", 0), 0u) << why;
+  redoShard2([](BenchResults&) {});
+  EXPECT_EQ(mergeError(dirs, root / "m").second, "merged");
+
+  // Missing: shard 2 of 3 not given (the runs at positions 1 and 4).
+  const auto [w, missing] = mergeError({dirs[0], dirs[2]}, root / "m");
+  EXPECT_NE(missing.find("2 of 6 runs missing (shards not given: 2 of 3): takeout-lazy-2 (shard 2), changehole-lazy-2 (shard 2)"),
+            std::string::npos)
+      << missing;
+  EXPECT_EQ(mergeError({dirs[0], dirs[1], dirs[0], dirs[2]}, root / "m").second.rfind("shard.index | ", 0), 0u);
+  // A run folder gone from a shard is named.
+  fs::remove_all(fs::path(dirs[2]) / "runs" / "takeout-lazy-3");
+  EXPECT_NE(mergeError(dirs, root / "m").second.find("run takeout-lazy-3: its folder"), std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST(BenchCampaign, Sha256OfKnownMessages) {
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+namespace {
+
+// A copy of a shipped scenario whose model and roadmap paths are absolute, so it loads anywhere.
+void scenarioCopy(const std::string& builtin, const fs::path& to) {
+  std::string text = slurp(fs::path(TANGLE_SOURCE_DIR) / "scenarios" / (builtin + ".yaml"));
+  const std::string src = TANGLE_SOURCE_DIR;
+  for (const auto& [from, into] : {std::pair<std::string, std::string>{"../models/", src + "/models/"},
+                                   {"roadmaps/", src + "/scenarios/roadmaps/"}})
+    for (auto at = text.find(": " + from); at != std::string::npos; at = text.find(": " + from, at + 1))
+      text.replace(at + 2, from.size(), into);
+  fs::create_directories(to.parent_path());
+  writeFile(to, text);
+}
+
+std::string inputError(const std::vector<std::string>& inputs) {
+  try {
+    resolveScenarios(inputs);
+  } catch (const tangle::InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+// --problems: built-in names, files and folders; family = the folder, name = the file stem.
+TEST(BenchCampaign, ScenarioFilesAndFolders) {
+  const fs::path root = scratch("scenarios");
+  scenarioCopy("changehole", root / "inst" / "changehole" / "changehole-2.yaml");
+  scenarioCopy("changehole", root / "inst" / "changehole" / "changehole-1.yaml");
+  scenarioCopy("takeout", root / "inst" / "takeout" / "takeout-1.yaml");
+  scenarioCopy("takeout", root / "one" / "mine.yaml");
+  testutil::writeFile(root / "inst" / "changehole" / "notes.txt", "not a scenario\n");
+  const auto list = resolveScenarios({"takeout", (root / "inst").string(), (root / "one" / "mine.yaml").string(),
+                                      (root / "inst" / "takeout" / "takeout-1.yaml").string(),
+                                      std::string(TANGLE_SOURCE_DIR) + "/scenarios/takeout.yaml"});
+  ASSERT_EQ(list.size(), 5u);
+  const std::vector<std::tuple<std::string, std::string, bool>> want{{"takeout", "TakeOut", true},
+                                                                     {"changehole-1", "changehole", false},
+                                                                     {"changehole-2", "changehole", false},
+                                                                     {"takeout-1", "takeout", false},
+                                                                     {"mine", "one", false}};
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    EXPECT_EQ(list[i].key, std::get<0>(want[i])) << i;
+    EXPECT_EQ(list[i].family, std::get<1>(want[i])) << i;
+    EXPECT_EQ(list[i].builtin, std::get<2>(want[i])) << i;
+    EXPECT_EQ(list[i].sha256, fileSha256(list[i].path)) << i;
+    EXPECT_TRUE(fs::path(list[i].path).is_absolute());
+  }
+  EXPECT_EQ(list[1].name, "changehole-1");
+  EXPECT_EQ(list[0].name, "TakeOut");
+  EXPECT_EQ(list[1].sha256, list[2].sha256);  // same bytes
+  EXPECT_NE(list[1].sha256, list[3].sha256);
+  Options o;
+  o.runs = 2;
+  o.strategy = "both";
+  const auto runs = runList(o, list, "/out");
+  ASSERT_EQ(runs.size(), 20u);
+  EXPECT_EQ(runs[4].name, "changehole-1-lazy-1");
+  EXPECT_EQ(runs[4].dir, "/out/runs/changehole-1-lazy-1");
+  EXPECT_EQ(runs[7].name, "changehole-1-eager-2");
+  EXPECT_EQ(runs[7].family, "changehole");
+
+  // Bad inputs: one line naming the file, before anything runs.
+  fs::create_directories(root / "bad");
+  testutil::writeFile(root / "bad" / "x.yaml", "name: x\nproblem: TakeOut\nring: {start: [1, 2\n");
+  std::string e = inputError({(root / "bad").string()});
+  EXPECT_EQ(e.rfind((root / "bad" / "x.yaml").string() + ": ", 0), 0u) << e;
+  scenarioCopy("takeout", root / "dup" / "a" / "same.yaml");
+  scenarioCopy("changehole", root / "dup" / "b" / "same.yaml");
+  e = inputError({(root / "dup").string()});
+  EXPECT_EQ(e.rfind((root / "dup" / "b" / "same.yaml").string() + ": ", 0), 0u) << e;
+  EXPECT_NE(e.find("scenario name 'same' is also that of " + (root / "dup" / "a" / "same.yaml").string()), std::string::npos) << e;
+  fs::create_directories(root / "empty");
+  EXPECT_NE(inputError({(root / "empty").string()}).find("no scenario file"), std::string::npos);
+  EXPECT_NE(inputError({(root / "inst" / "changehole" / "notes.txt").string()}).find("not a scenario file"), std::string::npos);
+  EXPECT_NE(inputError({"takeot"}).find("takeot: no such problem"), std::string::npos);
+  for (const auto& msg : {inputError({(root / "empty").string()}), inputError({"takeot"})})
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  fs::remove_all(root);
 }

@@ -1,4 +1,4 @@
-// bench/slurm on a real Slurm (ctest -L cluster). ctest starts a single-node cluster with
+// bench/slurm and `tangle-bench --slurm` on a real Slurm (ctest -L cluster). ctest starts a single-node cluster with
 // scripts/slurm-local.sh before these tests and stops it after them, even when they fail
 // (fixture slurm_cluster, tests/CMakeLists.txt; TANGLE_SLURM_DIR names its folder). Run by hand,
 // the test binary starts and stops a cluster of its own. Without root or without slurm-wlm the
@@ -15,11 +15,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "bench/slurm.hpp"
+#include "tests/bench_compare.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -194,4 +196,78 @@ TEST_F(Cluster, CancelledTasksAreReported) {
   EXPECT_EQ(rep.tasks[0].status->signal, "TERM") << rep.summary();
   EXPECT_NE(rep.tasks[1].detail.find("never started"), std::string::npos) << rep.tasks[1].detail;
   EXPECT_EQ(rep.toResubmit(), (std::vector<int>{1, 2}));
+}
+
+// A small campaign through `tangle-bench --slurm` (2 problems x 4 seeds over 4 array tasks, at
+// most 2 at once) against the same campaign run here in one process: the same runs, success
+// counts and plans per seed. Then a lost shard is rerun alone with `tangle-bench resubmit`.
+TEST_F(Cluster, BenchCampaignThroughSlurmMatchesTheLocalRun) {
+  const std::string bench = std::string(TANGLE_BUILD_DIR) + "/bin/tangle-bench";
+  const std::string args = " --problems takeout,changehole --runs 4 --seed 1 ";
+  const fs::path local = work_ / "local", viaSlurm = work_ / "slurm";
+  ASSERT_EQ(sh(bench + args + "--out " + local.string() + " > " + work_.string() + "/local.out 2> " + work_.string() +
+               "/local.err"),
+            0)
+      << slurp(work_ / "local.err");
+  const std::string slurmArgs = "--slurm --partition oversubscribed --tasks 4 --max-running 2 --cpus-per-task 1 --time 10 ";
+  ASSERT_EQ(sh(bench + args + slurmArgs + "--out " + viaSlurm.string() + " > " + work_.string() + "/slurm.out 2> " +
+               work_.string() + "/slurm.err"),
+            0)
+      << slurp(work_ / "slurm.err");
+  EXPECT_EQ(slurp(work_ / "slurm.out"), slurp(viaSlurm / "table.md"));
+
+  const auto sameAsLocal = [&]() -> nlohmann::json {
+    EXPECT_EQ(benchcompare::results(viaSlurm), benchcompare::results(local));
+    EXPECT_EQ(benchcompare::table(viaSlurm), benchcompare::table(local));
+    EXPECT_EQ(benchcompare::csv(viaSlurm), benchcompare::csv(local));
+    for (const char* p : {"takeout", "changehole"})
+      EXPECT_EQ(benchcompare::omplLog(viaSlurm / (std::string(p) + ".log")), benchcompare::omplLog(local / (std::string(p) + ".log")));
+    const auto res = nlohmann::json::parse(slurp(viaSlurm / "results.json"));
+    EXPECT_EQ(res["runs"].size(), 8u);
+    for (const auto& g : res["summary"]) std::printf("%s %s: %d/%d solved\n", g["problem"].get<std::string>().c_str(),
+                                                     g["strategy"].get<std::string>().c_str(), g["successes"].get<int>(),
+                                                     g["runs"].get<int>());
+    for (const auto& r : res["runs"]) {
+      const std::string plan = "runs/" + r["problem"].get<std::string>() + "-lazy-" + std::to_string(r["seed"].get<int>()) + "/plan.json";
+      EXPECT_FALSE(slurp(local / plan).empty()) << plan;
+      EXPECT_TRUE(slurp(viaSlurm / plan) == slurp(local / plan)) << plan << " differs between Slurm and the local run";
+    }
+    return res;
+  };
+  const auto res = sameAsLocal();
+  ASSERT_TRUE(res["slurm"].is_object()) << res.dump();
+  EXPECT_EQ(res["slurm"]["tasks"], 4);
+  EXPECT_EQ(res["slurm"]["max_running"], 2);
+  EXPECT_GT(res["slurm"]["submit_to_table_seconds"].get<double>(), 0);
+  EXPECT_EQ(res["merged"].size(), 4u);
+
+  // The array: every task ran its shard, at most two at once.
+  sl::ArrayJob job;
+  job.dir = viaSlurm / "slurm";
+  job.tasks = 4;
+  const sl::ArrayReport rep = sl::collect(job);
+  EXPECT_TRUE(rep.ok()) << rep.summary();
+  std::vector<sl::StatusRecord> recs;
+  for (const auto& t : rep.tasks)
+    if (t.status) recs.push_back(*t.status);
+  ASSERT_EQ(recs.size(), 4u);
+  EXPECT_LE(maxConcurrent(recs), 2);
+  const std::string firstJob = recs[0].jobId;
+  for (int k = 1; k <= 4; ++k)
+    EXPECT_NE(slurp(viaSlurm / "shards" / std::to_string(k) / "shard.json").find("\"index\": " + std::to_string(k)),
+              std::string::npos);
+
+  // Shard 3 lost (its folder and exit status gone): one command reruns it alone and merges.
+  fs::remove_all(viaSlurm / "shards" / "3");
+  fs::remove(sl::statusPath(job.dir, 3));
+  ASSERT_EQ(sh(bench + " resubmit " + viaSlurm.string() + " > " + work_.string() + "/again.out 2> " + work_.string() +
+               "/again.err"),
+            0)
+      << slurp(work_ / "again.err");
+  EXPECT_NE(slurp(work_ / "again.err").find("task(s) 3 of 4"), std::string::npos) << slurp(work_ / "again.err");
+  sameAsLocal();
+  const sl::ArrayReport after = sl::collect(job);
+  ASSERT_TRUE(after.ok()) << after.summary();
+  EXPECT_EQ(after.tasks[0].status->jobId, firstJob);  // not run again
+  EXPECT_NE(after.tasks[2].status->jobId, firstJob);
 }
