@@ -8,6 +8,7 @@
 #include "bench/campaign.hpp"
 #include "bench/slurm.hpp"
 #include "bench/text.hpp"
+#include "bench/writers.hpp"
 #include "sim/error.hpp"
 
 namespace tangle::bench {
@@ -35,31 +36,20 @@ std::string show(const json& v) {
 }
 
 // What must be equal in every shard of one campaign: field name (as in shard.json) -> value.
+// Every option counts but the inputs as typed (the scenario list below is what they meant).
 std::vector<std::pair<std::string, json>> identity(const Shard& s) {
-  const Options& o = s.b.options;
-  std::vector<std::pair<std::string, json>> id{
-      {"machine.git_commit", s.b.machine.commit},
-      {"machine.git_dirty", s.b.machine.dirty},
-      {"shard.count", s.count},
-      {"shard.runs_total", s.runsTotal},
-      {"options.problems", o.problems},
-      {"options.runs", o.runs},
-      {"options.seed", o.seed},
-      {"options.strategy", o.strategy},
-      {"options.time_limit", o.timeLimit > 0 ? json(o.timeLimit) : json(nullptr)},
-      {"options.jobs", o.jobs},
-      {"options.execute", o.execute},
-      {"options.execute_available", s.b.executeAvailable},
-      {"options.baselines", o.baselines},
-      {"scenarios", static_cast<long>(s.b.scenarios.size())}};
+  std::vector<std::pair<std::string, json>> id{{"machine.git_commit", s.b.machine.commit},
+                                               {"machine.git_dirty", s.b.machine.dirty},
+                                               {"shard.count", s.count},
+                                               {"shard.runs_total", s.runsTotal}};
+  const json options = resultsJson(s.b).at("options");
+  for (const auto& [key, value] : options.items())
+    if (key != "inputs") id.push_back({"options." + key, value});
+  id.push_back({"scenarios", static_cast<long>(s.b.scenarios.size())});
   for (std::size_t i = 0; i < s.b.scenarios.size(); ++i) {
-    const ScenarioEntry& e = s.b.scenarios[i];
     const std::string at = "scenarios[" + std::to_string(i) + "]";
-    id.push_back({at + ".key", e.key});
-    id.push_back({at + ".file", e.path});
-    id.push_back({at + ".sha256", e.sha256});
-    id.push_back({at + ".family", e.family});
-    id.push_back({at + ".time_limit", e.timeLimit});
+    const json scenario = scenarioToJson(s.b.scenarios[i]);
+    for (const auto& [key, value] : scenario.items()) id.push_back({at + "." + key, value});
   }
   return id;
 }

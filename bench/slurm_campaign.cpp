@@ -85,10 +85,10 @@ std::string submitAndRecord(Campaign& c, const std::string& out, const std::vect
     for (int t = 1; t <= c.job.tasks; ++t) tasks.push_back(t);
   c.submissions.push_back({{"job_id", id}, {"tasks", tasks}, {"submitted", at}});
   save(c, out);
-  std::fprintf(stderr, "tangle-bench: submitted Slurm array job %s: task(s) %s%s of %d -> %s (task logs: %s/logs)\n",
-               id.c_str(), slurm::formatTaskList(tasks).c_str(),
+  std::fprintf(stderr, "tangle-bench: submitted Slurm array job %s: task(s) %s of %d%s -> %s (task logs: %s/logs)\n",
+               id.c_str(), slurm::formatTaskList(tasks).c_str(), c.job.tasks,
                c.job.maxRunning > 0 ? (", at most " + std::to_string(c.job.maxRunning) + " at once").c_str() : "",
-               c.job.tasks, slurm::scriptPath(c.job.dir).c_str(), c.job.dir.c_str());
+               slurm::scriptPath(c.job.dir).c_str(), c.job.dir.c_str());
   return id;
 }
 
@@ -143,8 +143,8 @@ int finish(Campaign& c, const std::string& out, const std::vector<std::string>& 
   writeFile(out + "/results.json", resultsJson(b).dump(1) + "\n");
   std::fputs(table.c_str(), stdout);
   std::fflush(stdout);
-  std::fprintf(stderr, "tangle-bench: Slurm path: submit -> merged table %.1f s (tasks done after %.1f s)\n", total,
-               doneAt - c.submitted);
+  std::fprintf(stderr, "tangle-bench: Slurm path: first submission -> merged table %.1f s (tasks done after %.1f s)\n",
+               total, doneAt - c.submitted);
   return 0;
 }
 

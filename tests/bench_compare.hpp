@@ -28,19 +28,12 @@ inline nlohmann::json results(const std::filesystem::path& dir) {
   return j;
 }
 
+// Fields of a line (a trailing empty field is dropped, on both sides of a comparison alike).
 inline std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
+  std::istringstream in(s);
+  std::vector<std::string> fields;
+  for (std::string f; std::getline(in, f, sep);) fields.push_back(std::move(f));
+  return fields;
 }
 
 // table.md: the time columns (mean .. simplification), the time-limit and machine lines, and the
