@@ -42,6 +42,7 @@ target_link_libraries(bench_replan PRIVATE tangle_manipulation tangle_exec CLI11
 # resubmit; docs/cluster.md). Knows nothing of the benchmark's results.
 add_library(tangle_bench_slurm STATIC slurm.cpp)
 tangle_target_defaults(tangle_bench_slurm)
+target_link_libraries(tangle_bench_slurm PUBLIC tangle_sim)  # InputError (sim/error.hpp)
 
 # bench_slurm: the fixed overhead of the Slurm path (submit -> all tasks done; docs/cluster.md).
 add_executable(bench_slurm bench_slurm.cpp)
