@@ -156,6 +156,7 @@ TEST(Disturbance, PushStopsAtContact) {
   const double tGrasp = plan.events.front().t;
   while (plan.samples.size() > 2 && plan.samples.back().t >= tGrasp - 0.2) plan.samples.pop_back();
   plan.events.clear();
+  plan.graspSwitches = 0;  // no events left, so no hand-offs
   plan.goalRing = plan.samples.back().ring;
   ASSERT_GT(plan.duration(), 0.3);
   int stopped = 0;

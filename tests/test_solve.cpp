@@ -2,6 +2,7 @@
 // the test-side validator (tests/plan_validator.hpp), which shares no code with the planner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -100,17 +101,27 @@ TEST(Solve, ReportSaysWhichPhaseFailed) {
 
 TEST(Solve, TimeLimitStopsLevelTwo) {
   const fs::path out = tmpDir("limit");
-  // CenterHook's level 2 (nine hand-offs) takes several seconds; a 1 s limit ends it mid-search.
+  // CenterHook's level 2 (nine hand-offs) takes ~0.5 s after ~0.2 s of set-up on a quiet machine;
+  // a 0.35 s limit ends it mid-search.
+  constexpr double kLimit = 0.35;
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = solve("centerhook", 1, out, "--time-limit 1");
+  const int rc = solve("centerhook", 1, out, "--time-limit 0.35");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(rc, 1);
   nlohmann::json rep = nlohmann::json::parse(std::ifstream(out / "report.json"));
   EXPECT_FALSE(rep["success"].get<bool>());
   EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
-  // T + 10 %, plus a generous margin for a loaded machine; the process adds start-up and writing.
-  EXPECT_LT(rep["time"]["total"].get<double>(), 1.1 + 0.5) << rep.dump();
-  EXPECT_LT(wall, 1.1 + 3.0);
+  // Compiling the models cannot be interrupted: on a loaded machine it alone can outlast the
+  // limit. Past it, T + 10 % plus a margin for the process's start-up and writing.
+  const double setup = rep["time"]["setup"].get<double>();
+  const double bound = std::max(kLimit, setup) * 1.1 + 0.5;
+  EXPECT_LT(rep["time"]["total"].get<double>(), bound) << rep.dump();
+  EXPECT_LT(wall, bound + 3.0);
+  if (setup + rep["time"]["ring_planning"].get<double>() < 0.5 * kLimit) {
+    // Level 2 had time to start, so the limit stopped it there.
+    EXPECT_GT(rep["time"]["grasp_search"].get<double>() + rep["time"]["arm_planning"].get<double>(), 0.0)
+        << rep.dump();
+  }
   fs::remove_all(out);
 }
 
