@@ -117,9 +117,9 @@ TEST(RandomInstances, TwoLevelSolvesPassTheValidator) {
   if (valid == total) fs::remove_all(root);  // kept for a look when something failed
 }
 
-// Same seed, same files; and an instance given too little time for a solution (1 s for a
-// random CenterHook, whose level 2 alone takes seconds) ends with exit 1 within the limit + 10 %,
-// naming the phase.
+// Same seed, same files; and an instance given too little time for a solution ends with exit 1
+// within the limit + 10 %, naming the phase. "Too little" is measured on this machine: the
+// instance's own set-up plus a third of the planning an unlimited solve of it needed.
 TEST(RandomInstances, SameSeedSameFilesAndNoSolutionInTimeStopsInTime) {
   const fs::path a = freshDir("a"), b = freshDir("b");
   ASSERT_EQ(run(instancesCommand(a, 2, 3)), 0) << slurp(a / "instances.log");
@@ -132,13 +132,22 @@ TEST(RandomInstances, SameSeedSameFilesAndNoSolutionInTimeStopsInTime) {
     }
   EXPECT_NE(slurp(a / "takeout" / "takeout-1.yaml"), slurp(a / "takeout" / "takeout-2.yaml"));
 
-  const double limit = 1;
+  const std::string instance = (a / "centerhook" / "centerhook-1.yaml").string();
+  const auto solveWithin = [&](const std::string& name, const std::string& extra) {
+    return run(std::string(TANGLE_BINARY) + " solve " + instance + " --seed 1 " + extra + " --out " +
+               (a / name).string() + " > " + (a / name).string() + ".log 2>&1");
+  };
+  const int fullCode = solveWithin("full", "");
+  ASSERT_TRUE(fs::exists(a / "full" / "report.json")) << slurp(a / "full.log");
+  const auto whole = nlohmann::json::parse(std::ifstream(a / "full" / "report.json"));
+  const double setup0 = whole["time"]["setup"].get<double>(), total0 = whole["time"]["total"].get<double>();
+  const double limit = setup0 + (total0 - setup0) / 3;
+
   const auto t0 = std::chrono::steady_clock::now();
-  const int code = run(std::string(TANGLE_BINARY) + " solve " + (a / "centerhook" / "centerhook-1.yaml").string() +
-                       " --seed 1 --time-limit 1 --out " + (a / "short").string() + " > " + (a / "short.log").string() +
-                       " 2>&1");
+  const int code = solveWithin("short", "--time-limit " + std::to_string(limit));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(code, 1) << slurp(a / "short.log");
+  EXPECT_EQ(code, 1) << "an unlimited solve took " << total0 << " s (exit " << fullCode << "), limit " << limit
+                     << " s\n" << slurp(a / "short.log");
   ASSERT_TRUE(fs::exists(a / "short" / "report.json")) << slurp(a / "short.log");
   const auto rep = nlohmann::json::parse(std::ifstream(a / "short" / "report.json"));
   EXPECT_FALSE(rep["success"].get<bool>());
@@ -150,8 +159,9 @@ TEST(RandomInstances, SameSeedSameFilesAndNoSolutionInTimeStopsInTime) {
   const double setup = rep["time"]["setup"].get<double>();
   EXPECT_LT(rep["time"]["total"].get<double>(), std::max(limit, setup) * 1.1 + 1.0) << rep.dump();
   EXPECT_LT(wall, std::max(limit, setup) * 1.1 + 3.0);
-  std::printf("CenterHook instance, 1 s: exit %d, failed_phase %s, %.2f s planning, %.2f s wall\n", code,
-              rep["failed_phase"].get<std::string>().c_str(), rep["time"]["total"].get<double>(), wall);
+  std::printf("CenterHook instance, %.2f s of a %.2f s solve: exit %d, failed_phase %s, %.2f s planning, %.2f s wall\n",
+              limit, total0, code, rep["failed_phase"].get<std::string>().c_str(), rep["time"]["total"].get<double>(),
+              wall);
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -100,24 +100,30 @@ TEST(Solve, ReportSaysWhichPhaseFailed) {
 }
 
 TEST(Solve, TimeLimitStopsLevelTwo) {
+  // The limit is cut from this machine's own solve, so a faster machine cannot finish inside it:
+  // the model set-up (which cannot be interrupted) plus a third of the planning that follows.
+  const fs::path full = tmpDir("limit_full");
+  ASSERT_EQ(solve("centerhook", 1, full), 0) << full;
+  const nlohmann::json whole = nlohmann::json::parse(std::ifstream(full / "report.json"));
+  const double setup0 = whole["time"]["setup"].get<double>(), total0 = whole["time"]["total"].get<double>();
+  const double limit = setup0 + (total0 - setup0) / 3;
+  fs::remove_all(full);
+
   const fs::path out = tmpDir("limit");
-  // CenterHook's level 2 (nine hand-offs) takes ~0.5 s after ~0.2 s of set-up on a quiet machine;
-  // a 0.35 s limit ends it mid-search.
-  constexpr double kLimit = 0.35;
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = solve("centerhook", 1, out, "--time-limit 0.35");
+  const int rc = solve("centerhook", 1, out, "--time-limit " + std::to_string(limit));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(rc, 1);
+  EXPECT_EQ(rc, 1) << "a full solve took " << total0 << " s, limit " << limit << " s";
   nlohmann::json rep = nlohmann::json::parse(std::ifstream(out / "report.json"));
   EXPECT_FALSE(rep["success"].get<bool>());
   EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
-  // Compiling the models cannot be interrupted: on a loaded machine it alone can outlast the
-  // limit. Past it, T + 10 % plus a margin for the process's start-up and writing.
+  // Past the limit (or the set-up, if a loaded machine made it outlast the limit), T + 10 % plus a
+  // margin for the process's start-up and writing.
   const double setup = rep["time"]["setup"].get<double>();
-  const double bound = std::max(kLimit, setup) * 1.1 + 0.5;
+  const double bound = std::max(limit, setup) * 1.1 + 0.5;
   EXPECT_LT(rep["time"]["total"].get<double>(), bound) << rep.dump();
   EXPECT_LT(wall, bound + 3.0);
-  if (setup + rep["time"]["ring_planning"].get<double>() < 0.5 * kLimit) {
+  if (setup + rep["time"]["ring_planning"].get<double>() < limit) {
     // Level 2 had time to start, so the limit stopped it there.
     EXPECT_GT(rep["time"]["grasp_search"].get<double>() + rep["time"]["arm_planning"].get<double>(), 0.0)
         << rep.dump();
