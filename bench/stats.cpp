@@ -63,6 +63,13 @@ Stats solveTimes(const Group& g) {
   return stats(t);
 }
 
+double solveOverRecheck(const Group& g) {
+  std::vector<double> r;
+  for (const RunResult* run : g.ok)
+    if (run->solve.time.recheck > 0) r.push_back(run->solve.time.total / run->solve.time.recheck);
+  return quantile(r, 0.5);
+}
+
 json groupSummary(const Group& g, bool execute) {
   const Stats s = solveTimes(g);
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
@@ -80,6 +87,7 @@ json groupSummary(const Group& g, bool execute) {
               {"grasp_search", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.graspSearch; }))},
               {"arm_planning", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.armPlanning; }))},
               {"simplification", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; }))}}},
+            {"solve_over_recheck_median", num(solveOverRecheck(g))},
             {"wall_time_mean", num(meanOf(g.all, [](const RunResult& r) { return r.wall; }))},
             {"grasp_switches_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))},
             {"arm_planning_calls_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))}};

@@ -58,11 +58,11 @@ std::string runsTable(const BenchResults& b) {
   const bool executed = b.executed();
   std::ostringstream t;
   t << "| problem | strategy | runs | solved | mean (s) | std (s) | median (s) | p95 (s) | ring (s) | grasp search (s) "
-       "| arm planning (s) | simplification (s) | grasp switches | arm-planning calls |";
+       "| arm planning (s) | simplification (s) | grasp switches | arm-planning calls | solve / recheck |";
   if (executed) t << " physics passed |";
   t << " paper (their hardware, MoveIt!): solved | paper (their hardware, MoveIt!): mean (s) "
        "| paper (their hardware, MoveIt!): std (s) | paper (their hardware, MoveIt!): grasp switches |\n|";
-  const int cols = 14 + (executed ? 1 : 0) + 4;
+  const int cols = 15 + (executed ? 1 : 0) + 4;
   for (int i = 0; i < cols; ++i) t << (i < 2 ? "---|" : "--:|");
   t << "\n";
   std::string lastProblem;
@@ -82,7 +82,8 @@ std::string runsTable(const BenchResults& b) {
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.armPlanning; })) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; })) << " | "
       << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))) << " | "
-      << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))) << " |";
+      << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))) << " | "
+      << (std::isfinite(solveOverRecheck(g)) ? fmt("%.0f", solveOverRecheck(g)) + "x" : "-") << " |";
     if (executed) {
       int passed = 0, tried = 0;
       for (const RunResult* r : g.all) {
@@ -104,7 +105,9 @@ std::string runsTable(const BenchResults& b) {
   t << "\nTimes are `tangle solve`'s own total plan time (report.json `time.total`) over the solved runs, phases are "
        "means over the solved runs; seeds "
     << o.seed << ".." << o.seed + static_cast<std::uint64_t>(o.runs) - 1 << ", " << o.jobs
-    << " run(s) at a time. The paper's numbers are its Table I (five runs each on its own hardware, with MoveIt!).\n";
+    << " run(s) at a time. Solve / recheck is the median over the solved runs of a solve's time over the time one "
+       "more collision check of its own plan's samples takes (report.json `time.recheck`): a machine-independent "
+       "cost. The paper's numbers are its Table I (five runs each on its own hardware, with MoveIt!).\n";
   std::vector<const RunResult*> failed;
   for (const RunResult& r : runs)
     if (!r.success) failed.push_back(&r);

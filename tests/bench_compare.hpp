@@ -24,7 +24,7 @@ inline nlohmann::json results(const std::filesystem::path& dir) {
     if (r["physics"].is_object()) r["physics"].erase("wall_time");
   }
   for (auto& g : j["summary"])
-    for (const char* k : {"time_total", "time_mean", "wall_time_mean"}) g.erase(k);
+    for (const char* k : {"time_total", "time_mean", "wall_time_mean", "solve_over_recheck_median"}) g.erase(k);
   return j;
 }
 
@@ -36,7 +36,7 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
   return fields;
 }
 
-// table.md: the time columns (mean .. simplification), the time-limit and machine lines, and the
+// table.md: the time columns (mean .. simplification, solve / recheck), the time-limit and machine lines, and the
 // failed runs' times blanked.
 inline std::string table(const std::filesystem::path& dir) {
   std::istringstream in(testutil::slurp(dir / "table.md"));
@@ -46,6 +46,7 @@ inline std::string table(const std::filesystem::path& dir) {
     if (l.rfind("| ", 0) == 0 && l.find("---") == std::string::npos) {
       std::vector<std::string> cols = split(l, '|');
       for (std::size_t i = 5; i <= 12 && i < cols.size(); ++i) cols[i] = " t ";
+      if (cols.size() > 15) cols[15] = " t ";  // solve / recheck: a ratio of two times
       l.clear();
       for (std::size_t i = 0; i < cols.size(); ++i) l += (i ? "|" : "") + cols[i];
     }

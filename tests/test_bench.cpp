@@ -71,6 +71,8 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
   EXPECT_NE(table.find("| TakeOut | lazy | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| ChangeHole | lazy | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("Machine: "), std::string::npos) << table;
+  // Each row's solve / recheck ratio: a number of times, not "-", when runs solved.
+  EXPECT_TRUE(std::regex_search(table, std::regex(R"(\| TakeOut \| lazy \| 2 \|[^\n]*\| [0-9]+x \|)"))) << table;
   EXPECT_EQ(table, slurp(a / "table.md"));
   // Not a terminal: one plain progress line per run.
   EXPECT_TRUE(std::regex_search(slurp(root / "j2.err"), std::regex(R"(\[4/4\] \w+ lazy seed \d: ok [0-9.]+ s)")))
@@ -99,6 +101,11 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
     EXPECT_GT(r["time"]["total"].get<double>(), 0);
     EXPECT_GE(r["wall_time"].get<double>(), r["time"]["total"].get<double>());
     EXPECT_GT(r["arm_planning_calls"].get<int>(), 0);
+    EXPECT_GT(r["time"]["recheck"].get<double>(), 0) << r.dump();
+  }
+  for (const auto& g : res["summary"]) {
+    const double ratio = g["solve_over_recheck_median"].get<double>();
+    EXPECT_GT(ratio, 1) << g.dump();  // a solve checks each of its plan's samples at least once
   }
 
   // results.csv: a header and one row per run.
