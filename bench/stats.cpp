@@ -66,7 +66,7 @@ Stats solveTimes(const Group& g) {
 double solveOverRecheck(const Group& g) {
   std::vector<double> r;
   for (const RunResult* run : g.ok)
-    if (run->solve.time.recheck > 0) r.push_back(run->solve.time.total / run->solve.time.recheck);
+    if (run->solve.time.recheck > 0) r.push_back((run->solve.time.total - run->solve.time.setup) / run->solve.time.recheck);
   return quantile(r, 0.5);
 }
 
@@ -86,8 +86,9 @@ json groupSummary(const Group& g, bool execute) {
              {{"ring_planning", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.ringPlanning; }))},
               {"grasp_search", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.graspSearch; }))},
               {"arm_planning", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.armPlanning; }))},
-              {"simplification", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; }))}}},
-            {"solve_over_recheck_median", num(solveOverRecheck(g))},
+              {"simplification", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; }))},
+              {"setup", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.setup; }))}}},
+            {"planning_over_recheck_median", num(solveOverRecheck(g))},
             {"wall_time_mean", num(meanOf(g.all, [](const RunResult& r) { return r.wall; }))},
             {"grasp_switches_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))},
             {"arm_planning_calls_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))}};

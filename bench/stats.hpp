@@ -39,8 +39,9 @@ struct Group {
 std::vector<Group> groups(const std::vector<RunResult>& runs, const Options& o);
 // Total solve times of the solved runs.
 Stats solveTimes(const Group& g);
-// Median over the solved runs of time.total / time.recheck (runs without a recheck left out):
-// a solve's cost in units of its own plan's check cost, comparable across machines. NAN if none.
+// Median over the solved runs of (time.total - time.setup) / time.recheck (runs without a recheck
+// left out): the planning's cost in units of its own plan's check cost, comparable across
+// machines (the set-up, model compilation, does not scale with the plan). NAN if none.
 double solveOverRecheck(const Group& g);
 // results.json's "summary" entry of a group.
 nlohmann::json groupSummary(const Group& g, bool execute);

@@ -57,12 +57,12 @@ std::string runsTable(const BenchResults& b) {
   const Options& o = b.options;
   const bool executed = b.executed();
   std::ostringstream t;
-  t << "| problem | strategy | runs | solved | mean (s) | std (s) | median (s) | p95 (s) | ring (s) | grasp search (s) "
-       "| arm planning (s) | simplification (s) | grasp switches | arm-planning calls | solve / recheck |";
+  t << "| problem | strategy | runs | solved | mean (s) | std (s) | median (s) | p95 (s) | set-up (s) | ring (s) | grasp search (s) "
+       "| arm planning (s) | simplification (s) | grasp switches | arm-planning calls | (total - set-up) / recheck |";
   if (executed) t << " physics passed |";
   t << " paper (their hardware, MoveIt!): solved | paper (their hardware, MoveIt!): mean (s) "
        "| paper (their hardware, MoveIt!): std (s) | paper (their hardware, MoveIt!): grasp switches |\n|";
-  const int cols = 15 + (executed ? 1 : 0) + 4;
+  const int cols = 16 + (executed ? 1 : 0) + 4;
   for (int i = 0; i < cols; ++i) t << (i < 2 ? "---|" : "--:|");
   t << "\n";
   std::string lastProblem;
@@ -77,6 +77,7 @@ std::string runsTable(const BenchResults& b) {
         g.builtin ? g.problemName : g.problemName + " (" + std::to_string(g.scenarios) + " scenario file" + (g.scenarios == 1 ? ")" : "s)");
     t << "| " << (first ? label : "") << " | " << g.strategy << " | " << g.all.size() << " | " << solved
       << " | " << secs(s.mean) << " | " << secs(s.stddev) << " | " << secs(s.median) << " | " << secs(s.p95) << " | "
+      << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.setup; })) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.ringPlanning; })) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.graspSearch; })) << " | "
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.armPlanning; })) << " | "
@@ -105,9 +106,10 @@ std::string runsTable(const BenchResults& b) {
   t << "\nTimes are `tangle solve`'s own total plan time (report.json `time.total`) over the solved runs, phases are "
        "means over the solved runs; seeds "
     << o.seed << ".." << o.seed + static_cast<std::uint64_t>(o.runs) - 1 << ", " << o.jobs
-    << " run(s) at a time. Solve / recheck is the median over the solved runs of a solve's time over the time one "
-       "more collision check of its own plan's samples takes (report.json `time.recheck`): a machine-independent "
-       "cost. The paper's numbers are its Table I (five runs each on its own hardware, with MoveIt!).\n";
+    << " run(s) at a time. Set-up (loading and compiling the models and the roadmap) is part of the total. "
+       "(total - set-up) / recheck is the median over the solved runs of the planning time over the time one more "
+       "collision check of the run's own plan's samples takes (report.json `time.recheck`): the planning's cost in "
+       "units of its plan's check cost, which does not depend on the machine's speed. The paper's numbers are its Table I (five runs each on its own hardware, with MoveIt!).\n";
   std::vector<const RunResult*> failed;
   for (const RunResult& r : runs)
     if (!r.success) failed.push_back(&r);
@@ -159,13 +161,14 @@ std::string csv(const BenchResults& b) {
   const bool execute = b.executed();
   std::ostringstream c;
   c << "problem,strategy,seed,success,failed_phase,failure,exit_code,time_total,time_ring_planning,time_grasp_search,"
-       "time_arm_planning,time_simplification,wall_time,cpu_time,grasp_switches,arm_planning_calls,grasps_evaluated,"
+       "time_arm_planning,time_simplification,time_setup,time_recheck,wall_time,cpu_time,grasp_switches,arm_planning_calls,grasps_evaluated,"
        "backtracks,samples,motion_seconds,physics_passed,run_dir,group\n";
   for (const RunResult& r : b.runs) {
     c << r.problem << "," << r.strategy << "," << r.seed << "," << (r.success ? 1 : 0) << "," << r.failedPhase << ","
       << csvField(oneLine(r.failure)) << "," << (r.signal ? -r.signal : r.exitCode) << "," << fmt("%.9g", r.solve.time.total)
       << "," << fmt("%.9g", r.solve.time.ringPlanning) << "," << fmt("%.9g", r.solve.time.graspSearch) << "," << fmt("%.9g", r.solve.time.armPlanning) << ","
-      << fmt("%.9g", r.solve.time.simplification) << "," << fmt("%.6f", r.wall) << "," << fmt("%.6f", r.cpu) << "," << r.solve.graspSwitches
+      << fmt("%.9g", r.solve.time.simplification) << "," << fmt("%.9g", r.solve.time.setup) << ","
+      << fmt("%.9g", r.solve.time.recheck) << "," << fmt("%.6f", r.wall) << "," << fmt("%.6f", r.cpu) << "," << r.solve.graspSwitches
       << "," << r.solve.armPlanningCalls << "," << r.solve.graspsEvaluated << "," << r.solve.backtracks << "," << r.solve.samples << ","
       << fmt("%.9g", r.solve.motionSeconds) << "," << (execute && r.executed ? (r.physicsPassed ? "1" : "0") : "") << ","
       << csvField(r.dir) << "," << csvField(r.builtin ? r.problem : r.family) << "\n";

@@ -24,7 +24,7 @@ inline nlohmann::json results(const std::filesystem::path& dir) {
     if (r["physics"].is_object()) r["physics"].erase("wall_time");
   }
   for (auto& g : j["summary"])
-    for (const char* k : {"time_total", "time_mean", "wall_time_mean", "solve_over_recheck_median"}) g.erase(k);
+    for (const char* k : {"time_total", "time_mean", "wall_time_mean", "planning_over_recheck_median"}) g.erase(k);
   return j;
 }
 
@@ -36,7 +36,7 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
   return fields;
 }
 
-// table.md: the time columns (mean .. simplification, solve / recheck), the time-limit and machine lines, and the
+// table.md: the time columns (mean .. simplification, (total - set-up) / recheck), the time-limit and machine lines, and the
 // failed runs' times blanked.
 inline std::string table(const std::filesystem::path& dir) {
   std::istringstream in(testutil::slurp(dir / "table.md"));
@@ -45,8 +45,8 @@ inline std::string table(const std::filesystem::path& dir) {
     if (l.rfind("Time limit:", 0) == 0 || l.rfind("Machine:", 0) == 0) continue;
     if (l.rfind("| ", 0) == 0 && l.find("---") == std::string::npos) {
       std::vector<std::string> cols = split(l, '|');
-      for (std::size_t i = 5; i <= 12 && i < cols.size(); ++i) cols[i] = " t ";
-      if (cols.size() > 15) cols[15] = " t ";  // solve / recheck: a ratio of two times
+      for (std::size_t i = 5; i <= 13 && i < cols.size(); ++i) cols[i] = " t ";
+      if (cols.size() > 16) cols[16] = " t ";  // (total - set-up) / recheck: a ratio of times
       l.clear();
       for (std::size_t i = 0; i < cols.size(); ++i) l += (i ? "|" : "") + cols[i];
     }
@@ -65,7 +65,7 @@ inline std::string csv(const std::filesystem::path& dir) {
   std::getline(in, header);
   const std::vector<std::string> names = split(header, ',');
   const std::set<std::string> drop{"time_total", "time_ring_planning", "time_grasp_search", "time_arm_planning",
-                                   "time_simplification", "wall_time", "cpu_time"};
+                                   "time_simplification", "time_setup", "time_recheck", "wall_time", "cpu_time"};
   const auto keep = [&](const std::string& line) {
     const std::vector<std::string> f = split(line, ',');  // failure texts may hold commas: compare whole then
     if (f.size() != names.size()) return line + "\n";

@@ -71,7 +71,7 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
   EXPECT_NE(table.find("| TakeOut | lazy | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| ChangeHole | lazy | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("Machine: "), std::string::npos) << table;
-  // Each row's solve / recheck ratio: a number of times, not "-", when runs solved.
+  // Each row's (total - set-up) / recheck ratio: a number of times, not "-", when runs solved.
   EXPECT_TRUE(std::regex_search(table, std::regex(R"(\| TakeOut \| lazy \| 2 \|[^\n]*\| [0-9]+x \|)"))) << table;
   EXPECT_EQ(table, slurp(a / "table.md"));
   // Not a terminal: one plain progress line per run.
@@ -104,8 +104,8 @@ TEST(Bench, TwoProblemsTwoSeedsAllOutputs) {
     EXPECT_GT(r["time"]["recheck"].get<double>(), 0) << r.dump();
   }
   for (const auto& g : res["summary"]) {
-    const double ratio = g["solve_over_recheck_median"].get<double>();
-    EXPECT_GT(ratio, 1) << g.dump();  // a solve checks each of its plan's samples at least once
+    const double ratio = g["planning_over_recheck_median"].get<double>();
+    EXPECT_GT(ratio, 1) << g.dump();  // planning checks each of its plan's samples at least once
   }
 
   // results.csv: a header and one row per run.
