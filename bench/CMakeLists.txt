@@ -20,3 +20,10 @@ add_executable(bench_replan bench_replan.cpp)
 tangle_target_defaults(bench_replan)
 target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(bench_replan PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# bench_grasp_physics: the finger-pad/tube contact model, friction grasps and supports measured on
+# the real scene (docs/physics.md).
+add_executable(bench_grasp_physics bench_grasp_physics.cpp)
+tangle_target_defaults(bench_grasp_physics)
+target_include_directories(bench_grasp_physics SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(bench_grasp_physics PRIVATE tangle_planner tangle_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
