@@ -47,9 +47,19 @@ Urdf2MjcfOptions pr2Options() {
     const std::string p = s;
     for (const Gain& g : gains)
       o.actuators.push_back({p + "_" + g.joint + "_joint", p + "_" + g.joint, g.kp, g.kv, g.scale});
-    // Finger: the URDF effort (1000, "not enforced") is kept as the limit; kp bounds the torque.
-    o.actuators.push_back({p + "_gripper_l_finger_joint", p + "_gripper", 20, 0.2, 1});
+    // Finger: a stiff position servo against a force limit (the URDF effort, 1000, is "not
+    // enforced"). Commanded shut on a tube it stalls at the limit: 6 N m on the driven joint is
+    // ~33 N per pad (docs/physics.md: the grip that holds the ring through a plan's velocity
+    // steps; 8 N per pad does not). kp 200 keeps it at the limit for any object wider than ~4 mm.
+    ActuatorSpec finger{p + "_gripper_l_finger_joint", p + "_gripper", 200, 0.2, 1};
+    finger.forceLimit = 6;
+    o.actuators.push_back(finger);
   }
+  // Fingertip pads (rubber on the real gripper): their contact parameters win over whatever
+  // they touch (priority), chosen by measurement in docs/physics.md.
+  o.geomClasses.push_back({"pad", "_finger_tip_pad",
+                           "condim=\"6\" friction=\"1 0.01 0.001\" solref=\"0.004 1\" "
+                           "solimp=\"0.99 0.999 0.001\" priority=\"1\""});
   return o;
 }
 
@@ -309,7 +319,13 @@ void emitBody(Writer& w, const Tree& t, const Urdf2MjcfOptions& o, int id, int d
     std::string n = !c.name.empty() ? c.name
                     : nc == 1       ? l.name + "_collision"
                                     : l.name + "_collision" + std::to_string(i);
-    emitGeom(w, d, o.classPrefix + "_collision", uniqueName(n), c.origin, *c.geometry, "");
+    std::string cls = o.classPrefix + "_collision";
+    for (const GeomClassSpec& gc : o.geomClasses)
+      if (n.size() >= gc.suffix.size() && n.compare(n.size() - gc.suffix.size(), gc.suffix.size(), gc.suffix) == 0) {
+        cls = o.classPrefix + "_" + gc.name;
+        break;
+      }
+    emitGeom(w, d, cls, uniqueName(n), c.origin, *c.geometry, "");
   }
   for (const auto& v : l.visual_array) {
     std::string material;
@@ -370,6 +386,11 @@ std::string emit(const Tree& t, const Urdf2MjcfOptions& o, const std::vector<Bod
          "<geom group=\"3\" contype=\"1\" conaffinity=\"1\" condim=\"4\" "
          "friction=\"1 0.01 0.0001\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" "
          "rgba=\"0.4 0.6 0.9 0.25\"/>");
+  for (const GeomClassSpec& gc : o.geomClasses) {
+    w.line(4, "<default" + attr("class", P + "_" + gc.name) + ">");
+    w.line(5, "<geom " + gc.attributes + "/>");
+    w.line(4, "</default>");
+  }
   w.line(3, "</default>");
   w.line(3, "<default" + attr("class", P + "_visual") + ">");
   w.line(4, "<geom group=\"1\" contype=\"0\" conaffinity=\"0\" density=\"0\"/>");
@@ -428,7 +449,7 @@ std::string emit(const Tree& t, const Urdf2MjcfOptions& o, const std::vector<Bod
     } else {
       s += attr("ctrllimited", "true") + attr("ctrlrange", nums({j->limits->lower, j->limits->upper}));
     }
-    const double effort = j->limits ? j->limits->effort * a.effortScale : 0;
+    const double effort = a.forceLimit > 0 ? a.forceLimit : j->limits ? j->limits->effort * a.effortScale : 0;
     if (effort > 0) s += attr("forcelimited", "true") + attr("forcerange", nums({-effort, effort}));
     else s += attr("forcelimited", "false");
     s += attr("biastype", "affine") + attr("gainprm", num(a.kp)) +

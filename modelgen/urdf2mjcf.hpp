@@ -33,7 +33,17 @@ struct ActuatorSpec {
   std::string name;       // actuator name
   double kp = 0;
   double kv = 0;
-  double effortScale = 1;  // forcerange = +-(URDF effort * effortScale)
+  double effortScale = 1;  // forcerange = +-(URDF effort * effortScale) ...
+  double forceLimit = 0;   // ... unless > 0: forcerange = +-forceLimit
+};
+
+// Collision geoms whose name ends with `suffix` get a default class of their own,
+// <prefix>_<name>, nested in <prefix>_collision, with extra geom attributes (e.g. contact
+// parameters of gripper pads).
+struct GeomClassSpec {
+  std::string name;
+  std::string suffix;
+  std::string attributes;  // MJCF geom attributes, e.g. condim="6" priority="1"
 };
 
 struct Urdf2MjcfOptions {
@@ -41,6 +51,7 @@ struct Urdf2MjcfOptions {
   double defaultArmature = 0.01;             // armature for every non-fixed joint ...
   std::map<std::string, double> armature;    // ... unless listed here by joint name
   std::vector<ActuatorSpec> actuators;       // in output order
+  std::vector<GeomClassSpec> geomClasses;    // the first whose suffix matches a collision name wins
   double siteSize = 0.006;                   // radius of the sites made from frame links
 };
 

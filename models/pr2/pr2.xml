@@ -6,6 +6,9 @@
       <site group="2" rgba="1 0.5 0 0.8"/>
       <default class="pr2_collision">
         <geom group="3" contype="1" conaffinity="1" condim="4" friction="1 0.01 0.0001" solref="0.01 1" solimp="0.95 0.99 0.001" rgba="0.4 0.6 0.9 0.25"/>
+        <default class="pr2_pad">
+          <geom condim="6" friction="1 0.01 0.001" solref="0.004 1" solimp="0.99 0.999 0.001" priority="1"/>
+        </default>
       </default>
       <default class="pr2_visual">
         <geom group="1" contype="0" conaffinity="0" density="0"/>
@@ -118,7 +121,7 @@
                                 <body name="r_gripper_l_finger_tip_link" pos="0.09137 0.00495 0">
                                   <inertial pos="0.00423 0.00284 0" mass="0.04419" fullinertia="8.37047e-06 9.87067e-06 1.541768e-05 5.83632e-06 0 0"/>
                                   <joint name="r_gripper_l_finger_tip_joint" type="hinge" axis="0 0 -1" range="0 0.548" damping="0.001" armature="0.001"/>
-                                  <geom name="r_gripper_l_finger_tip_pad" class="pr2_collision" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0"/>
+                                  <geom name="r_gripper_l_finger_tip_pad" class="pr2_pad" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0"/>
                                   <geom name="r_gripper_l_finger_tip_link_collision" class="pr2_collision" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 0.01155 0"/>
                                   <geom class="pr2_visual" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0" material="pr2_dark"/>
                                   <geom class="pr2_visual" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 0.01155 0" material="pr2_grey"/>
@@ -132,7 +135,7 @@
                                 <body name="r_gripper_r_finger_tip_link" pos="0.09137 -0.00495 0">
                                   <inertial pos="0.00423 -0.00284 0" mass="0.04419" fullinertia="8.37047e-06 9.87067e-06 1.541768e-05 -5.83632e-06 0 0"/>
                                   <joint name="r_gripper_r_finger_tip_joint" type="hinge" axis="0 0 1" range="0 0.548" damping="0.001" armature="0.001"/>
-                                  <geom name="r_gripper_r_finger_tip_pad" class="pr2_collision" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0"/>
+                                  <geom name="r_gripper_r_finger_tip_pad" class="pr2_pad" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0"/>
                                   <geom name="r_gripper_r_finger_tip_link_collision" class="pr2_collision" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 -0.01155 0"/>
                                   <geom class="pr2_visual" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0" material="pr2_dark"/>
                                   <geom class="pr2_visual" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 -0.01155 0" material="pr2_grey"/>
@@ -207,7 +210,7 @@
                                 <body name="l_gripper_l_finger_tip_link" pos="0.09137 0.00495 0">
                                   <inertial pos="0.00423 0.00284 0" mass="0.04419" fullinertia="8.37047e-06 9.87067e-06 1.541768e-05 5.83632e-06 0 0"/>
                                   <joint name="l_gripper_l_finger_tip_joint" type="hinge" axis="0 0 -1" range="0 0.548" damping="0.001" armature="0.001"/>
-                                  <geom name="l_gripper_l_finger_tip_pad" class="pr2_collision" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0"/>
+                                  <geom name="l_gripper_l_finger_tip_pad" class="pr2_pad" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0"/>
                                   <geom name="l_gripper_l_finger_tip_link_collision" class="pr2_collision" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 0.01155 0"/>
                                   <geom class="pr2_visual" type="box" size="0.017 0.005 0.01" pos="0.014 -0.0108 0" material="pr2_dark"/>
                                   <geom class="pr2_visual" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 0.01155 0" material="pr2_grey"/>
@@ -221,7 +224,7 @@
                                 <body name="l_gripper_r_finger_tip_link" pos="0.09137 -0.00495 0">
                                   <inertial pos="0.00423 -0.00284 0" mass="0.04419" fullinertia="8.37047e-06 9.87067e-06 1.541768e-05 -5.83632e-06 0 0"/>
                                   <joint name="l_gripper_r_finger_tip_joint" type="hinge" axis="0 0 1" range="0 0.548" damping="0.001" armature="0.001"/>
-                                  <geom name="l_gripper_r_finger_tip_pad" class="pr2_collision" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0"/>
+                                  <geom name="l_gripper_r_finger_tip_pad" class="pr2_pad" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0"/>
                                   <geom name="l_gripper_r_finger_tip_link_collision" class="pr2_collision" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 -0.01155 0"/>
                                   <geom class="pr2_visual" type="box" size="0.017 0.005 0.01" pos="0.014 0.0108 0" material="pr2_dark"/>
                                   <geom class="pr2_visual" type="box" size="0.0255 0.01735 0.0112" pos="0.0055 -0.01155 0" material="pr2_grey"/>
@@ -298,7 +301,7 @@
     <general name="r_forearm_roll" joint="r_forearm_roll_joint" ctrllimited="false" forcelimited="true" forcerange="-30 30" biastype="affine" gainprm="300" biasprm="0 -300 -5"/>
     <general name="r_wrist_flex" joint="r_wrist_flex_joint" ctrllimited="true" ctrlrange="-2.18 0" forcelimited="true" forcerange="-10 10" biastype="affine" gainprm="300" biasprm="0 -300 -5"/>
     <general name="r_wrist_roll" joint="r_wrist_roll_joint" ctrllimited="false" forcelimited="true" forcerange="-10 10" biastype="affine" gainprm="300" biasprm="0 -300 -3"/>
-    <general name="r_gripper" joint="r_gripper_l_finger_joint" ctrllimited="true" ctrlrange="0 0.548" forcelimited="true" forcerange="-1000 1000" biastype="affine" gainprm="20" biasprm="0 -20 -0.2"/>
+    <general name="r_gripper" joint="r_gripper_l_finger_joint" ctrllimited="true" ctrlrange="0 0.548" forcelimited="true" forcerange="-6 6" biastype="affine" gainprm="200" biasprm="0 -200 -0.2"/>
     <general name="l_shoulder_pan" joint="l_shoulder_pan_joint" ctrllimited="true" ctrlrange="-0.714601836603 2.2853981634" forcelimited="true" forcerange="-30 30" biastype="affine" gainprm="2000" biasprm="0 -2000 -100"/>
     <general name="l_shoulder_lift" joint="l_shoulder_lift_joint" ctrllimited="true" ctrlrange="-0.5236 1.3963" forcelimited="true" forcerange="-90 90" biastype="affine" gainprm="2000" biasprm="0 -2000 -100"/>
     <general name="l_upper_arm_roll" joint="l_upper_arm_roll_joint" ctrllimited="true" ctrlrange="-0.8 3.9" forcelimited="true" forcerange="-30 30" biastype="affine" gainprm="1000" biasprm="0 -1000 -10"/>
@@ -306,6 +309,6 @@
     <general name="l_forearm_roll" joint="l_forearm_roll_joint" ctrllimited="false" forcelimited="true" forcerange="-30 30" biastype="affine" gainprm="300" biasprm="0 -300 -5"/>
     <general name="l_wrist_flex" joint="l_wrist_flex_joint" ctrllimited="true" ctrlrange="-2.18 0" forcelimited="true" forcerange="-10 10" biastype="affine" gainprm="300" biasprm="0 -300 -5"/>
     <general name="l_wrist_roll" joint="l_wrist_roll_joint" ctrllimited="false" forcelimited="true" forcerange="-10 10" biastype="affine" gainprm="300" biasprm="0 -300 -3"/>
-    <general name="l_gripper" joint="l_gripper_l_finger_joint" ctrllimited="true" ctrlrange="0 0.548" forcelimited="true" forcerange="-1000 1000" biastype="affine" gainprm="20" biasprm="0 -20 -0.2"/>
+    <general name="l_gripper" joint="l_gripper_l_finger_joint" ctrllimited="true" ctrlrange="0 0.548" forcelimited="true" forcerange="-6 6" biastype="affine" gainprm="200" biasprm="0 -200 -0.2"/>
   </actuator>
 </mujoco>
