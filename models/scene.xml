@@ -4,7 +4,11 @@
   <include file="pr2/pr2.xml"/>
   <include file="puzzle/puzzle.xml"/>
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10"/>
+  <!-- impratio 1000: friction constraints 1000x harder than normal ones, so a held ring does not
+       creep through the pads under its own weight (MuJoCo's soft friction slides at a rate set by
+       this ratio; 10 lets the ring turn ~14 mm in a 15 s hold, 1000 under 0.6 mm).
+       docs/physics.md has the measurements. -->
+  <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="1000"/>
   <!-- Contacts: a few hundred at most. njmax sizes efc_AR (njmax^2 doubles per mjData): keep it modest. -->
   <size nconmax="1000" njmax="1000"/>
   <visual>
@@ -16,6 +20,7 @@
     <texture name="grid" type="2d" builtin="checker" rgb1="0.62 0.64 0.66" rgb2="0.52 0.54 0.57"
              width="512" height="512"/>
     <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.05"/>
+    <material name="table" rgba="0.45 0.32 0.22 1"/>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.65 0.78" rgb2="0.12 0.14 0.18"
              width="512" height="512"/>
   </asset>
@@ -25,6 +30,14 @@
     <light name="fill" pos="-1 1 2.5" dir="0.4 -0.3 -1" directional="true" castshadow="false"
            diffuse="0.3 0.3 0.3"/>
     <camera name="overview" pos="1.9 -1.25 1.75" xyaxes="0.6278 0.7784 0 -0.3206 0.2585 0.9112" fovy="45"/>
+    <!-- A small table for free goals: a rail-like top (200 x 50 mm) narrower than the ring, so a
+         gripper can take a resting ring where it overhangs; in front of the card, low and to the
+         robot's right, clear of every arm path of the four problems and within both arms' reach.
+         Static world body: a scenario's card_pose does not move it. docs/physics.md: why. -->
+    <body name="table" pos="0.48 -0.1 0.6">
+      <geom name="table_top" type="box" size="0.1 0.025 0.01" material="table" contype="1" conaffinity="1" condim="3"/>
+      <geom name="table_post" type="box" pos="-0.02 0 -0.305" size="0.02 0.02 0.295" material="table" contype="1" conaffinity="1"/>
+    </body>
     <camera name="card_close" pos="1.35 -0.55 1.35" xyaxes="0.6017 0.7987 0 -0.2856 0.2152 0.9339" fovy="40"/>
   </worldbody>
   <!-- The torso and head hold still (the planners move only the arms and grippers). -->
