@@ -24,7 +24,9 @@
 //   condim, mu (sliding), torsion, roll, solref=T:D, solimp=D0:D1:W, priority (pads over the
 //   tube, 1) -- all on the four fingertip pad geoms; cone=pyramidal|elliptic, impratio, noslip
 //   (iterations), dt (timestep); kp, kv, force (N m limit of the gripper actuators), hold (finger
-//   command while holding, rad). Several --model-set give several rows of one table.
+//   command while holding, rad); ring_condim, ring_mu, ring_torsion, ring_roll, ring_solref,
+//   ring_solimp on the ring's capsules (its contacts with the card, table and floor); weld=1 holds
+//   by the grasp weld instead, for comparison. Several --model-set give several rows of one table.
 // Output: one table row per (model set, case), and --json FILE with everything.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -72,6 +74,11 @@ struct ModelSet {
   std::optional<std::array<double, 3>> solimp;
   std::optional<mjtCone> cone;
   bool weld = false;  // weld=1: hold by the grasp weld (the fingers still close), for comparison
+  // The ring's own geoms (its contacts with the card, the table, the floor; pads win by priority).
+  std::optional<int> ringCondim;
+  std::optional<double> ringMu, ringTorsion, ringRoll;
+  std::optional<std::array<double, 2>> ringSolref;
+  std::optional<std::array<double, 3>> ringSolimp;
 };
 
 std::vector<double> splitNumbers(const std::string& s, char sep, const std::string& key) {
@@ -118,7 +125,19 @@ ModelSet parseModelSet(const std::string& text) {
     else if (k == "force") s.force = one();
     else if (k == "hold") s.hold = one();
     else if (k == "weld") s.weld = one() != 0;
-    else if (k == "solref") {
+    else if (k == "ring_condim") s.ringCondim = static_cast<int>(one());
+    else if (k == "ring_mu") s.ringMu = one();
+    else if (k == "ring_torsion") s.ringTorsion = one();
+    else if (k == "ring_roll") s.ringRoll = one();
+    else if (k == "ring_solref") {
+      const auto n = splitNumbers(v, ':', k);
+      if (n.size() != 2) throw InputError("--model-set", k, "expects T:D");
+      s.ringSolref = std::array<double, 2>{n[0], n[1]};
+    } else if (k == "ring_solimp") {
+      const auto n = splitNumbers(v, ':', k);
+      if (n.size() != 3) throw InputError("--model-set", k, "expects D0:D1:W");
+      s.ringSolimp = std::array<double, 3>{n[0], n[1], n[2]};
+    } else if (k == "solref") {
       const auto n = splitNumbers(v, ':', k);
       if (n.size() != 2) throw InputError("--model-set", k, "expects T:D");
       s.solref = std::array<double, 2>{n[0], n[1]};
@@ -143,7 +162,19 @@ bool endsWith(const std::string& s, const std::string& tail) {
 
 // Applies the set to a compiled model (pad geoms, options, gripper actuators).
 void applyModelSet(mjModel* m, const ModelSet& s) {
+  const int ringBody = mj_name2id(m, mjOBJ_BODY, "ring");
   for (int g = 0; g < m->ngeom; ++g) {
+    if (ringBody >= 0 && m->geom_bodyid[g] == ringBody) {
+      if (s.ringCondim) m->geom_condim[g] = *s.ringCondim;
+      if (s.ringMu) m->geom_friction[3 * g] = *s.ringMu;
+      if (s.ringTorsion) m->geom_friction[3 * g + 1] = *s.ringTorsion;
+      if (s.ringRoll) m->geom_friction[3 * g + 2] = *s.ringRoll;
+      if (s.ringSolref)
+        for (int i = 0; i < 2; ++i) m->geom_solref[mjNREF * g + i] = (*s.ringSolref)[static_cast<size_t>(i)];
+      if (s.ringSolimp)
+        for (int i = 0; i < 3; ++i) m->geom_solimp[mjNIMP * g + i] = (*s.ringSolimp)[static_cast<size_t>(i)];
+      continue;
+    }
     const char* n = mj_id2name(m, mjOBJ_GEOM, g);
     if (!n || !endsWith(n, "_finger_tip_pad")) continue;
     if (s.condim) m->geom_condim[g] = *s.condim;
@@ -917,11 +948,12 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
         holdCmd[a] = holdCommand(set, s.grasps.at(static_cast<size_t>(e.grasp)));
         reference(tp, q, v);
         setCtrl(false);
-        // The plan waits (arms still at the reference) until the grip stands.
+        // The plan waits (arms still at the reference) until the grip stands. From now on the
+        // hand's contacts with the ring are its own, not a collision.
+        holding[a] = true;
         const double t0 = d->time;
         h.gripSeconds = closeUntilGrip(m, d, s, s.hand[a], holdCmd[a], o.gripWait, [&] { measure(); });
         r.paused += d->time - t0;
-        holding[a] = true;
         m->eq_active[s.fixture] = 0;
         mj_forward(m, d);
         ref[a] = ringInTool(d, s, s.hand[a]);
@@ -1220,10 +1252,10 @@ int main(int argc, char** argv) {
       }
     }
     if (*planCmd) {
-      std::printf("%-44s %-44s %5s %7s %7s %7s %7s %7s %7s %6s\n", "model set", "plan", "holds", "slip", "slip",
-                  "pad", "ring-x", "dev", "final", "sim/");
-      std::printf("%-44s %-44s %5s %7s %7s %7s %7s %7s %7s %6s\n", "", "", "", "mm max", "rad max", "mm max",
-                  "mm max", "mm max", "mm", "wall");
+      std::printf("%-44s %-44s %5s %7s %7s %7s %7s %7s %7s %6s %6s\n", "model set", "plan", "holds", "slip", "slip",
+                  "pad", "ring-x", "dev", "final", "sim/", "sim/");
+      std::printf("%-44s %-44s %5s %7s %7s %7s %7s %7s %7s %6s %6s\n", "", "", "", "mm max", "rad max", "mm max",
+                  "mm max", "mm max", "mm", "wall", "cpu");
       for (const std::string& text : sets) {
         const ModelSet set = parseModelSet(text);
         json rows = json::array();
@@ -1236,10 +1268,11 @@ int main(int argc, char** argv) {
             ang = std::max(ang, h.maxSlip.angle);
             pad = std::max(pad, h.padDepth * 1e3);
           }
-          std::printf("%-44s %-44s %5zu %7.2f %7.4f %7.2f %7.2f %7.2f %7.2f %6.2f%s\n", set.text.substr(0, 44).c_str(),
-                      path.substr(path.size() > 44 ? path.size() - 44 : 0).c_str(), r.holds.size(), slip, ang, pad,
-                      r.ringOther.depth * 1e3, r.deviation * 1e3, r.finalPosition * 1e3,
-                      r.wallSeconds > 0 ? r.simSeconds / r.wallSeconds : 0.0, r.diverged ? "  DIVERGED" : "");
+          std::printf("%-44s %-44s %5zu %7.2f %7.4f %7.2f %7.2f %7.2f %7.2f %6.2f %6.2f%s\n",
+                      set.text.substr(0, 44).c_str(), path.substr(path.size() > 44 ? path.size() - 44 : 0).c_str(),
+                      r.holds.size(), slip, ang, pad, r.ringOther.depth * 1e3, r.deviation * 1e3,
+                      r.finalPosition * 1e3, r.wallSeconds > 0 ? r.simSeconds / r.wallSeconds : 0.0,
+                      r.cpuSeconds > 0 ? r.simSeconds / r.cpuSeconds : 0.0, r.diverged ? "  DIVERGED" : "");
           if (std::getenv("BENCH_VERBOSE")) {
             for (const HoldRecord& h : r.holds)
               std::printf("    %-5s grasp %2d  t %.2f-%.2f  grip %.3f s  slip %.2f mm %.4f rad (at grasp %.2f mm)  pad %.2f mm  "
