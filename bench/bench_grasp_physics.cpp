@@ -47,19 +47,19 @@
 #include <string>
 #include <vector>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "planner/grasp/grasp_set.hpp"
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/ik.hpp"
 #include "planner/scenario.hpp"
 #include "sim/collision.hpp"
 #include "sim/error.hpp"
-#include "sim/plan.hpp"
+#include "plan/plan.hpp"
 #include "sim/puzzle.hpp"
 #include "sim/world.hpp"
 
 using namespace tangle;
 using nlohmann::json;
-using planner::Side;
+using Side = plan::Arm;
 using sim::Pose;
 
 namespace {
@@ -505,7 +505,7 @@ GraspRun runGrasp(const std::string& modelPath, const ModelSet& set, Side side, 
   GraspRun r;
   r.grasp = gid;
   r.name = g.name;
-  r.arm = planner::sideName(side);
+  r.arm = plan::nameString(side);
   const Hand& h = s.hand[static_cast<int>(side)];
   const planner::ArmInfo& arm = s.robot->arm(side);
 
@@ -841,7 +841,7 @@ struct PlanOptions {
 
 PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, const ModelSet& set,
                 const PlanOptions& o) {
-  const sim::Plan plan = sim::readPlan(planPath, sim::PlanCheckOptions{.checkSteps = false});
+  const plan::Plan plan = plan::readPlan(planPath, [] { plan::CheckOptions c; c.checkSteps = false; return c; }());
   const std::string modelPath =
       !modelOverride.empty() ? modelOverride : (std::filesystem::path(planPath).parent_path() / plan.model).string();
   Scene s = loadScene(modelPath, set);
@@ -874,7 +874,7 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
   s.puzzle.setRingPose(std::span<double>(d->qpos, static_cast<size_t>(m->nq)), plan.startRing);
   mju_zero(d->qvel, m->nv);
   mj_forward(m, d);
-  if (plan.startSupport == sim::RingSupport::Fixture) weldAtCurrentPose(m, d, s.fixture);
+  if (plan.startSupport == plan::Support::Fixture) weldAtCurrentPose(m, d, s.fixture);
 
   bool holding[2] = {false, false};
   double holdCmd[2] = {0, 0};
@@ -888,7 +888,7 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
 
   auto reference = [&](double t, std::vector<double>& q, std::vector<double>& v) {
     while (seg + 1 < plan.samples.size() && plan.samples[seg + 1].t <= t) ++seg;
-    const sim::PlanSample& a = plan.samples[seg];
+    const plan::Sample& a = plan.samples[seg];
     const bool inside = seg + 1 < plan.samples.size() && t >= a.t;
     for (size_t k = 0; k < plan.joints.size(); ++k) {
       if (!inside) {
@@ -896,7 +896,7 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
         v[k] = 0;
         continue;
       }
-      const sim::PlanSample& b = plan.samples[seg + 1];
+      const plan::Sample& b = plan.samples[seg + 1];
       const double span = b.t - a.t;
       const double u = span > 0 ? (t - a.t) / span : 1.0;
       q[k] = a.q[k] + u * (b.q[k] - a.q[k]);
@@ -938,11 +938,11 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
   while (tp < tEnd) {
     // Events due now.
     while (nextEvent < plan.events.size() && plan.events[nextEvent].t <= tp + 1e-9) {
-      const sim::PlanEvent& e = plan.events[nextEvent++];
-      const int a = e.arm == sim::Arm::Right ? 0 : 1;
-      if (e.type == sim::EventType::Grasp) {
+      const plan::Event& e = plan.events[nextEvent++];
+      const int a = e.arm == plan::Arm::Right ? 0 : 1;
+      if (e.type == plan::EventType::Grasp) {
         HoldRecord h;
-        h.arm = sim::armName(e.arm);
+        h.arm = plan::nameString(e.arm);
         h.grasp = e.grasp;
         h.tGrasp = tp;
         holdCmd[a] = holdCommand(set, s.grasps.at(static_cast<size_t>(e.grasp)));
@@ -964,7 +964,7 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
         if (holdIndex[a] >= 0) r.holds[static_cast<size_t>(holdIndex[a])].tRelease = tp;
         holdIndex[a] = -1;
         if (!holding[0] && !holding[1] && nextEvent == plan.events.size() &&
-            plan.goalSupport == sim::RingSupport::Fixture) {
+            plan.goalSupport == plan::Support::Fixture) {
           mj_forward(m, d);
           weldAtCurrentPose(m, d, s.fixture);
         }
@@ -976,7 +976,7 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
     measure();
     while (nextSample < plan.samples.size() && plan.samples[nextSample].t <= tp + 1e-9) {
       const Pose ring = bodyPose(d, s.puzzle.ringBody);
-      const sim::PlanSample& ps = plan.samples[nextSample++];
+      const plan::Sample& ps = plan.samples[nextSample++];
       r.deviation = std::max(r.deviation, (ring.p - ps.ring.p).norm());
       r.deviationAngle = std::max(r.deviationAngle, sim::angleBetween(ring.q, ps.ring.q));
     }

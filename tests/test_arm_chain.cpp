@@ -1,4 +1,4 @@
-// The IK's arm chain (planner/arm/arm_chain) must give MuJoCo's own tool-site poses and
+// The IK's arm chain (planner/robot/arm_chain) must give MuJoCo's own tool-site poses and
 // Jacobians in the full scene, for random arm, torso and finger values.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "planner/arm/robot.hpp"
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/robot.hpp"
+#include "planner/robot/ik.hpp"
 #include "tests/scene_robot_fixture.hpp"
 #include "sim/world.hpp"
 
@@ -42,7 +42,7 @@ TEST_F(ArmChainTest, PoseAndJacobianEqualMujocos) {
     randomQpos(rng);
     mj_kinematics(m, d);
     mj_comPos(m, d);
-    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
       const planner::ArmInfo& arm = robot_->arm(s);
       const auto k = arm.chain.evaluate(d->qpos, true);
       const sim::Pose truth = planner::toolPose(d, arm);
@@ -71,7 +71,7 @@ TEST_F(ArmChainTest, IkReachesPosesMujocoConfirms) {
   for (int i = 0; i < 100; ++i) {
     randomQpos(rng);
     mj_kinematics(m, d);
-    for (planner::Side s : {planner::Side::Right, planner::Side::Left}) {
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
       const planner::ArmInfo& arm = robot_->arm(s);
       const sim::Pose target = planner::toolPose(d, arm);
       std::vector<double> q(d->qpos, d->qpos + m->nq);

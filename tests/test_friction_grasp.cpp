@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "planner/arm/robot.hpp"
+#include "planner/robot/robot.hpp"
 #include "planner/grasp/grasp_set.hpp"
-#include "planner/grasp/ik.hpp"
+#include "planner/robot/ik.hpp"
 #include "planner/scenario.hpp"
 #include "sim/collision.hpp"
 #include "sim/puzzle.hpp"
@@ -33,7 +33,7 @@ class FrictionGrasp : public ::testing::Test {
   // One step the executor's way: arm dofs gravity-compensated.
   void step() {
     mj_step1(m_, d_);
-    for (planner::Side s : {planner::Side::Right, planner::Side::Left})
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left})
       for (int dof : robot_->arm(s).dofAdr) d_->qfrc_applied[dof] = d_->qfrc_bias[dof];
     mj_step2(m_, d_);
   }
@@ -56,7 +56,7 @@ class FrictionGrasp : public ::testing::Test {
 };
 
 TEST_F(FrictionGrasp, ShutGripperHoldsTheRingAndOpeningDropsIt) {
-  using planner::Side;
+  using Side = plan::Arm;
   const planner::ArmInfo& arm = robot_->arm(Side::Right);
   const auto grasps = planner::makeGraspSet(puzzle_.ring);
   const planner::Grasp& g = grasps.at(2);  // p0-aligned-regular: the ring hangs off the pads sideways
