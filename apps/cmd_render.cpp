@@ -2,8 +2,8 @@
 // physics (DIR/plan.json on DIR/scene.xml) and film it: DIR/frames/frame_NNNNN.png,
 // DIR/video.mp4 and the verdict DIR/execution.json. The video is written either way; exit 1
 // when the verdict fails (a failed run is worth watching, but it is still a failure).
-// `tangle execute DIR`: the same physics without rendering; writes DIR/execution.json and exits
-// 1 when the verdict fails.
+// `tangle execute DIR [--grasp friction|weld]`: the same physics without rendering; writes
+// DIR/execution.json and exits 1 when the verdict fails.
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -82,9 +82,11 @@ void printVerdict(const sim::ExecutionResult& r, const std::string& out) {
   for (const std::string& why : r.reasons) std::printf("  - %s\n", why.c_str());
 }
 
-int runExecute(const std::string& dir) {
+int runExecute(const std::string& dir, const std::string& grasp) {
+  sim::ExecOptions eo;
+  eo.grasp = exec::parseGraspMode(grasp, "command line", "--grasp");
   const Loaded l = loadRun(dir);
-  const sim::ExecutionResult r = sim::execute(l.plan, l.scene, {}, nullptr);
+  const sim::ExecutionResult r = sim::execute(l.plan, l.scene, eo, nullptr);
   const std::string out = (fs::path(dir) / "execution.json").string();
   writeJson(out, r.toJson());
   printVerdict(r, out);
@@ -180,10 +182,12 @@ void addRenderCommands(CLI::App& app) {
   });
 
   auto dir = std::make_shared<std::string>();
+  auto grasp = std::make_shared<std::string>("friction");
   auto* exec = app.add_subcommand("execute", "execute a solved plan in physics; exit 1 if the verdict fails");
   exec->add_option("dir", *dir, "run folder with plan.json and scene.xml")->required();
-  exec->callback([dir] {
-    const int rc = runExecute(*dir);
+  exec->add_option("--grasp", *grasp, "friction (the fingers hold the ring by contact) or weld")->capture_default_str();
+  exec->callback([dir, grasp] {
+    const int rc = runExecute(*dir, *grasp);
     if (rc) throw CLI::RuntimeError(rc);
   });
 }

@@ -1,6 +1,6 @@
 // `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] --out DIR
-//  [--execute [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]... [--no-replan]
-//   [--replan-time-limit S]]`:
+//  [--execute [--grasp friction|weld] [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]...
+//   [--no-replan] [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
 // (docs/plan-format.md). Exit 1 when no plan was found (report.json says which phase and why).
 // --execute then plays the plan in physics (exec/executor.hpp) with the disturbances, replanning
@@ -30,6 +30,7 @@ struct SolveArgs {
   double timeLimit = -1;
   bool execute = false, noReplan = false, render = false;
   std::string size = "640x480";
+  std::string grasp = "friction";
   std::vector<std::string> disturb;
   double replanTimeLimit = -1;  // <= 0: the scenario's time limit
 };
@@ -59,6 +60,7 @@ void printExecuted(const planner::Scenario& s, const exec::ExecutionResult& ex) 
 bool executePlan(const SolveArgs& a, const planner::Scenario& s, const planner::SolveResult& r,
                  const planner::SolveOptions& o, const std::vector<exec::DisturbanceSpec>& disturbances) {
   exec::ExecOptions eo;
+  eo.grasp = exec::parseGraspMode(a.grasp, "command line", "--grasp");
   eo.disturbances = disturbances;
   if (!a.noReplan) {
     planner::SolveOptions ro = o;
@@ -84,6 +86,7 @@ int run(const SolveArgs& a) {
   for (const std::string& d : a.disturb) disturbances.push_back(exec::parseDisturbance(d));
   if (!disturbances.empty() && !a.execute) throw InputError("command line", "--disturb", "needs --execute");
   if (a.render && !a.execute) throw InputError("command line", "--render", "needs --execute");
+  exec::parseGraspMode(a.grasp, "command line", "--grasp");  // bad input before the solve, not after
   if (a.render && !disturbances.empty())
     throw InputError("command line", "--render", "filming a disturbed run is not supported yet (drop --disturb)");
   const planner::Scenario s = planner::loadScenario(a.scenario);
@@ -125,6 +128,8 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--disturb", a->disturb,
                   "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m) or "
                   "\"...,target=ring,slip=S\" (m along the tube); stops at contact; repeatable");
+  cmd->add_option("--grasp", a->grasp, "with --execute: friction (the fingers hold the ring by contact) or weld")
+      ->capture_default_str();
   cmd->add_flag("--no-replan", a->noReplan, "with --execute: apply disturbances but do not replan");
   cmd->add_flag("--render", a->render, "with --execute: film the plan in physics (DIR/frames, DIR/video.mp4)");
   cmd->add_option("--size", a->size, "with --render: frame size WxH (default 640x480)");

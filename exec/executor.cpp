@@ -35,7 +35,8 @@ const plan::Plan& checked(const plan::Plan& p, const ExecOptions& o) {
 std::unique_ptr<RingConstraints> makeConstraints(const ExecOptions& o, mjModel* m, const ExecScene& scene,
                                                  const std::string& where) {
   if (o.constraints) return o.constraints(m, scene, where);
-  return std::make_unique<WeldConstraints>(m, scene, where);
+  if (o.grasp == GraspMode::Weld) return std::make_unique<WeldConstraints>(m, scene, where, o.grip);
+  return std::make_unique<FrictionConstraints>(m, scene, where, o.grip);
 }
 
 // One playback: the executor's own model and data, the plan as it is played (replans splice
@@ -65,6 +66,7 @@ class Playback {
     r_.options.disturbance = nullptr;
     r_.options.replanner = nullptr;
     r_.timestep = dt_;
+    r_.graspMode = graspModeName(constraints_->mode());
     startState();
     planEnd();
   }
@@ -74,13 +76,21 @@ class Playback {
     for (long step = 0; step <= nSteps_; ++step) {
       const double t = static_cast<double>(step) * dt_;
       d_->time = t;
-      playEventsDue(replanning_.referenceTime(t));
+      if (!grip_.waiting) playEventsDue(replanning_.referenceTime(t));
+      const size_t disturbed = disturbances_.applied().size();
       disturbances_.applyDue(t, {m_, d_, scene_, *constraints_, servos_}, hold_.holder, plan_, nextSample_,
                              [&](std::string why) { replanning_.request(t, std::move(why)); });
+      if (disturbances_.applied().size() != disturbed) {
+        mj_kinematics(m_, d_);
+        measurements_.rebaseHolds(d_, scene_);
+      }
       if (replanning_.due(t, d_, scene_)) replanNow(t);
-      servos_.follow(plan_, replanning_.referenceTime(t), replanning_.pending());
+      const bool still = replanning_.pending() || grip_.waiting;
+      servos_.follow(plan_, grip_.waiting ? grip_.tEvent : replanning_.referenceTime(t), still);
       servos_.command(d_);
+      constraints_->command(d_);
       mj_step1(m_, d_);  // positions, velocities, contacts, qfrc_bias at time t
+      if (grip_.waiting) awaitGrip(t);
       measurements_.step(t, m_, d_, servos_, scene_, *constraints_, hold_.holder);
       checkSamplesDue(t);
       frameDue(t);
@@ -107,6 +117,9 @@ class Playback {
     mju_zero(d_->qvel, m_->nv);
     mj_forward(m_, d_);
     constraints_->start(d_, plan_.startSupport);
+    r_.startSupport.planned = plan::nameString(plan_.startSupport);
+    r_.startSupport.fixture = plan_.startSupport == plan::Support::Fixture;
+    r_.startSupport.touching = ringTouches(m_, d_, scene_);
   }
 
   // The run lasts the plan and the settle time (again after a replan moved the plan's end).
@@ -125,14 +138,48 @@ class Playback {
       const plan::Event& e = plan_.events[nextEvent_++];
       hold_.apply(e.type, e.arm, e.grasp);
       if (e.type == plan::EventType::Grasp) {
-        constraints_->grasp(d_, e.arm);
+        const std::string failure = constraints_->grasp(d_, e.arm);
+        if (!failure.empty()) measurements_.graspFailed(failure);
         ++r_.grasps;
+        if (constraints_->awaitsGrip()) {
+          // The clock stands from here until the grip stands; later events wait with it.
+          grip_ = {true, e.arm, e.grasp, e.t, d_->time, -1};
+          return;
+        }
+        measurements_.holdStarted(e.arm, e.grasp, d_->time, 0, failure.empty(), d_, scene_);
       } else {
+        measurements_.holdEnded(e.arm, d_->time);
         const bool last = hold_.holder == plan::Holder::None && nextEvent_ == plan_.events.size();
         constraints_->release(d_, e.arm, last, plan_.goalSupport);
         ++r_.releases;
       }
     }
+  }
+
+  // While the plan clock stands for a grip (contacts of time t current): both pads on the tube
+  // and the fingers still for GripOptions::stillFor, or the longest wait. Then the support lets
+  // go and the rest of the plan is delayed by the wait.
+  void awaitGrip(double t) {
+    const GripOptions& g = o_.grip;
+    if (constraints_->gripStands(m_, d_, grip_.arm)) {
+      if (grip_.standsSince < 0) grip_.standsSince = t;
+    } else {
+      grip_.standsSince = -1;
+    }
+    const bool stood = grip_.standsSince >= 0 && t - grip_.standsSince >= g.stillFor - 1e-9;
+    if (!stood && t - grip_.tStart < g.maxWait - 1e-9) return;
+    grip_.waiting = false;
+    const double delay = t - grip_.tStart;
+    if (!stood)
+      measurements_.graspFailed("grip of the " + plan::nameString(grip_.arm) + " gripper (grasp " +
+                                std::to_string(grip_.grasp) + ") did not stand within " + fmt("%.2f", g.maxWait) +
+                                " s of t = " + fmt("%.3f", grip_.tStart) + " s (both pads on the tube, fingers still)");
+    constraints_->gripStood(d_, grip_.arm);
+    measurements_.holdStarted(grip_.arm, grip_.grasp, grip_.tStart, delay, stood, d_, scene_);
+    r_.gripWait += delay;
+    for (size_t j = servos_.segment() + 1; j < plan_.samples.size(); ++j) plan_.samples[j].t += delay;
+    for (size_t j = nextEvent_; j < plan_.events.size(); ++j) plan_.events[j].t += delay;
+    planEnd();
   }
 
   // The state now, a new plan from it, spliced in at t; the run's end moves either way.
@@ -184,8 +231,13 @@ class Playback {
     r_.finalRing = bodyPose(d_, scene_.puzzle.ringBody);
     r_.finalPositionError = (r_.finalRing.p - plan_.goalRing.p).norm();
     r_.finalAngleError = sim::angleBetween(r_.finalRing.q, plan_.goalRing.q);
+    r_.finalSpeed = Eigen::Vector3d(d_->qvel + scene_.ringDof).norm();
+    r_.finalSpin = Eigen::Vector3d(d_->qvel + scene_.ringDof + 3).norm();
     static_cast<Measured&>(r_) = measurements_.finish(servos_, plan_);
-    r_.reasons = verdict(r_, r_.finalPositionError, r_.finalAngleError, o_, m_, d_);
+    r_.goalSupport.planned = plan::nameString(plan_.goalSupport);
+    r_.goalSupport.fixture = m_->eq_active[mj_name2id(m_, mjOBJ_EQUALITY, "ring_fixture")] != 0;
+    r_.goalSupport.touching = ringTouches(m_, d_, scene_);
+    r_.reasons = verdict(r_, r_.finalPositionError, r_.finalAngleError, r_.finalSpeed, o_, m_, d_);
     r_.passed = r_.reasons.empty();
     r_.replans = replanning_.records();
     r_.disturbancesApplied = disturbances_.applied();
@@ -207,6 +259,13 @@ class Playback {
   Replanning replanning_;
   Measurements measurements_;
   plan::Hold hold_;
+  struct GripWait {
+    bool waiting = false;
+    plan::Arm arm = plan::Arm::Right;
+    int grasp = -1;
+    double tEvent = 0, tStart = 0;  // the event's plan time; the physics time the wait began
+    double standsSince = -1;
+  } grip_;
   ExecutionResult r_;
   double dt_, tEnd_ = 0;
   long nSteps_ = 0;

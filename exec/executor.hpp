@@ -13,9 +13,14 @@
 //    not, so after mj_step1 (which computes qfrc_bias at the current state) qfrc_applied =
 //    qfrc_bias on the arm dofs (gravity + Coriolis/centrifugal), then mj_step2. Finger dofs are
 //    not compensated.
-//  - Grasps and supports (exec/constraints): at a grasp event the gripper takes the ring where
-//    it has it, at a release it lets go; the ring's support at the start/goal: "fixture" holds
-//    it in place while no gripper does, "resting" is contact only. Today by MuJoCo welds.
+//  - Grasps and supports (exec/constraints): ExecOptions::grasp says how a gripper holds the
+//    ring. Friction (docs/physics.md): at a grasp event the gripper is commanded shut against its
+//    force limit and the plan clock stands (the arms hold the reference) until both pads are on
+//    the tube and the fingers are still (GripOptions; ~0.03 s), then the support lets go and the
+//    rest of the plan is delayed by the wait; at a release the fingers follow the plan again (they
+//    open). Weld: a weld where the gripper has the ring, made only if both pads touch the tube
+//    (else the verdict fails, "grasp without contact"). The ring's support at the start/goal:
+//    "fixture" holds it in place while no gripper does, "resting" is contact only.
 //  - Disturbances (exec/disturbance) and replanning (exec/replanning), when asked for.
 //  - Measurements and verdict (exec/measurements).
 //  - Gravity is on (the model's option), nothing else in the model is changed.
@@ -71,10 +76,12 @@ using ConstraintsFactory =
 
 struct ExecOptions : VerdictLimits {
   double frameRate = 30;          // frames per simulated second for the FrameSink
-  double settleTime = 0.5;        // physics seconds after the last sample before measuring
+  double settleTime = 1.0;        // physics seconds after the last sample before measuring
+  GraspMode grasp = GraspMode::Friction;
+  GripOptions grip;
   bool gravityCompensation = true;
   bool velocityFeedforward = true;
-  ConstraintsFactory constraints;  // empty: WeldConstraints
+  ConstraintsFactory constraints;  // empty: the constraints of `grasp`
   Disturbance disturbance;
   // Disturbances and replanning. Without a replanner a disturbance is applied and the plan
   // followed on (the verdict shows what it did).
@@ -97,6 +104,10 @@ struct ExecutionResult : Measured {
 
   sim::Pose finalRing, goalRing;
   double finalPositionError = 0, finalAngleError = 0;
+  double finalSpeed = 0, finalSpin = 0;  // m/s, rad/s: the ring at the end of the settle
+  std::string graspMode;                 // "friction" or "weld"
+  SupportRecord startSupport, goalSupport;
+  double gripWait = 0;                   // s the plan clock stood for grips in all
 
   int samples = 0, events = 0, grasps = 0, releases = 0, frames = 0;
   long steps = 0;

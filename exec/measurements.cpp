@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace tangle::exec {
 
@@ -21,8 +22,20 @@ void Measurements::step(double t, const mjModel* m, const mjData* d, const Servo
     const mjContact& con = d->contact[c];
     if (con.dist >= 0) continue;
     const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
-    if (constraints.contactAllowed(b1, b2, holder)) continue;
     const double depth = -con.dist;
+    if (constraints.contactAllowed(b1, b2, holder)) {
+      for (std::size_t a = 0; a < 2; ++a)
+        if (openHold_[a] >= 0 && (scene.hand[a][static_cast<size_t>(b1)] || scene.hand[a][static_cast<size_t>(b2)])) {
+          HoldRecord& h = m_.holds[static_cast<size_t>(openHold_[a])];
+          h.gripDepth = std::max(h.gripDepth, depth);
+        }
+      if (depth > m_.gripPenetration) {
+        m_.gripPenetration = depth;
+        m_.gripPenetrationTime = t;
+        m_.gripPenetrationPair = geomLabel(m, con.geom1) + " vs " + geomLabel(m, con.geom2);
+      }
+      continue;
+    }
     int c1 = scene.category[static_cast<size_t>(b1)], c2 = scene.category[static_cast<size_t>(b2)];
     if (c1 > c2) std::swap(c1, c2);
     double& slot = byCategory_[{c1, c2}];
@@ -33,6 +46,65 @@ void Measurements::step(double t, const mjModel* m, const mjData* d, const Servo
       m_.penetrationPair = geomLabel(m, con.geom1) + " vs " + geomLabel(m, con.geom2);
     }
   }
+  slip(d, scene);
+}
+
+void Measurements::slip(const mjData* d, const ExecScene& scene) {
+  for (std::size_t a = 0; a < 2; ++a) {
+    if (openHold_[a] < 0) continue;
+    const sim::Pose now = ringInTool(d, scene, a == 0 ? plan::Arm::Right : plan::Arm::Left);
+    HoldRecord& h = m_.holds[static_cast<size_t>(openHold_[a])];
+    h.maxSlip = std::max(h.maxSlip, (now.p - holdRef_[a].p).norm());
+    h.maxSlipAngle = std::max(h.maxSlipAngle, sim::angleBetween(now.q, holdRef_[a].q));
+  }
+}
+
+void Measurements::holdStarted(plan::Arm a, int grasp, double tGrasp, double gripSeconds, bool stood,
+                               const mjData* d, const ExecScene& scene) {
+  const std::size_t i = static_cast<std::size_t>(plan::index(a));
+  HoldRecord h;
+  h.arm = plan::nameString(a);
+  h.grasp = grasp;
+  h.tGrasp = tGrasp;
+  h.gripSeconds = gripSeconds;
+  h.gripStood = stood;
+  openHold_[i] = static_cast<int>(m_.holds.size());
+  m_.holds.push_back(h);
+  holdRef_[i] = ringInTool(d, scene, a);
+}
+
+void Measurements::holdEnded(plan::Arm a, double t) {
+  const std::size_t i = static_cast<std::size_t>(plan::index(a));
+  if (openHold_[i] >= 0) m_.holds[static_cast<size_t>(openHold_[i])].tRelease = t;
+  openHold_[i] = -1;
+}
+
+void Measurements::rebaseHolds(const mjData* d, const ExecScene& scene) {
+  for (std::size_t a = 0; a < 2; ++a)
+    if (openHold_[a] >= 0) holdRef_[a] = ringInTool(d, scene, a == 0 ? plan::Arm::Right : plan::Arm::Left);
+}
+
+sim::Pose ringInTool(const mjData* d, const ExecScene& scene, plan::Arm a) {
+  return sitePose(d, scene.toolSite[static_cast<std::size_t>(plan::index(a))]).inverse() *
+         bodyPose(d, scene.puzzle.ringBody);
+}
+
+std::vector<std::string> ringTouches(const mjModel* m, const mjData* d, const ExecScene& scene) {
+  std::set<std::string> out;
+  const int ring = scene.puzzle.ringBody;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.dist > 0) continue;
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    if (b1 != ring && b2 != ring) continue;
+    const int other = b1 == ring ? b2 : b1;
+    const char* name = mj_id2name(m, mjOBJ_BODY, other);
+    // The table and the floor are world geoms or named bodies; name them, the rest by category.
+    const int cat = scene.category[static_cast<size_t>(other)];
+    out.insert(cat == kOther && name ? std::string(name) : other == 0 ? std::string("world")
+                                                                      : std::string(categoryName(cat)));
+  }
+  return {out.begin(), out.end()};
 }
 
 void Measurements::ringAtSample(const sim::Pose& ring, const plan::Sample& s, int index) {
@@ -75,8 +147,8 @@ Measured Measurements::finish(const Servos& servos, const plan::Plan& p) const {
 }
 
 std::vector<std::string> verdict(const Measured& r, double finalPositionError, double finalAngleError,
-                                 const VerdictLimits& o, const mjModel* m, const mjData* d) {
-  std::vector<std::string> reasons;
+                                 double finalSpeed, const VerdictLimits& o, const mjModel* m, const mjData* d) {
+  std::vector<std::string> reasons = r.graspFailures;
   if (finalPositionError > o.maxFinalPosition)
     reasons.push_back("final ring position " + fmt("%.2f", finalPositionError * 1e3) + " mm from the goal (max " +
                       fmt("%.2f", o.maxFinalPosition * 1e3) + " mm)");
@@ -87,6 +159,13 @@ std::vector<std::string> verdict(const Measured& r, double finalPositionError, d
     reasons.push_back("penetration " + fmt("%.2f", r.maxPenetration * 1e3) + " mm at t = " +
                       fmt("%.3f", r.penetrationTime) + " s: " + r.penetrationPair + " (max " +
                       fmt("%.2f", o.maxPenetration * 1e3) + " mm)");
+  if (r.gripPenetration > o.maxGripPenetration)
+    reasons.push_back("grip penetration " + fmt("%.2f", r.gripPenetration * 1e3) + " mm at t = " +
+                      fmt("%.3f", r.gripPenetrationTime) + " s: " + r.gripPenetrationPair + " (max " +
+                      fmt("%.2f", o.maxGripPenetration * 1e3) + " mm)");
+  if (finalSpeed > o.maxFinalSpeed)
+    reasons.push_back("the ring still moves at the end: " + fmt("%.2f", finalSpeed * 1e3) + " mm/s (max " +
+                      fmt("%.2f", o.maxFinalSpeed * 1e3) + " mm/s)");
   if (r.ringDeviation > o.maxRingDeviation)
     reasons.push_back("ring " + fmt("%.2f", r.ringDeviation * 1e3) + " mm off the plan's ring path at sample " +
                       std::to_string(r.ringDeviationSample) + " (max " + fmt("%.2f", o.maxRingDeviation * 1e3) +

@@ -3,6 +3,7 @@
 // ring against the plan's ring at every sample) and the verdict drawn from it.
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <map>
 #include <string>
 #include <utility>
@@ -23,12 +24,38 @@ struct GroupTracking {
   double worstTime = 0;
 };
 
+// One hold: from a gripper's grasp event to its release (or the end of the run).
+struct HoldRecord {
+  std::string arm;
+  int grasp = -1;
+  double tGrasp = 0;         // s, the grasp event
+  double gripSeconds = 0;    // s the plan clock waited for the grip (friction; 0 for a weld)
+  bool gripStood = true;     // friction: the grip stood within the wait
+  double tRelease = -1;      // s; -1: still held at the end
+  // The largest slip: the ring's pose in the tool frame against that pose when the grip stood.
+  double maxSlip = 0, maxSlipAngle = 0;  // m, rad
+  double gripDepth = 0;      // m, deepest holding-hand/ring contact in the hold
+};
+
+// The ring's support at the start (before the first grasp) or at the end: what the plan says and
+// what physics has it on.
+struct SupportRecord {
+  std::string planned;                  // "fixture" or "resting"
+  std::vector<std::string> touching;    // categories the ring touches ("card", "world", "robot", ...)
+  bool fixture = false;                 // the fixture weld held it
+};
+
 // The measured part of ExecutionResult (exec/executor.hpp).
 struct Measured {
   double maxPenetration = 0;         // m (positive = overlap)
   double penetrationTime = 0;
   std::string penetrationPair;       // "ring_seg03 (ring) vs card_top (card)"
   std::vector<std::pair<std::string, double>> penetrationByCategory;  // "robot-ring" -> depth
+  // The holding hands on the ring (their own contacts, bounded on their own): deepest, when, which.
+  double gripPenetration = 0, gripPenetrationTime = 0;
+  std::string gripPenetrationPair;
+  std::vector<HoldRecord> holds;
+  std::vector<std::string> graspFailures;  // "grasp without contact: ...", "grip did not stand ..."
   std::vector<GroupTracking> tracking;
   std::vector<std::pair<std::string, double>> jointMaxError;  // per plan joint
   double ringDeviation = 0, ringDeviationAngle = 0;
@@ -42,6 +69,8 @@ struct VerdictLimits {
   double maxPenetration = 0.001;          // m
   double maxRingDeviation = 0.01;         // m, ring vs the plan's ring at every sample time
   double maxRingDeviationAngle = 0.1;     // rad
+  double maxGripPenetration = 0.0005;     // m, holding hand on the ring (pads 0.04-0.07 mm deep)
+  double maxFinalSpeed = 0.001;           // m/s, the ring at the end (after the settle)
 };
 
 class Measurements {
@@ -52,6 +81,13 @@ class Measurements {
   // than zero that the ring's constraints do not own.
   void step(double t, const mjModel* m, const mjData* d, const Servos& servos, const ExecScene& scene,
             const RingConstraints& constraints, plan::Holder holder);
+  // A hold begins (the grip stood; kinematics current) / ends at t.
+  void holdStarted(plan::Arm a, int grasp, double tGrasp, double gripSeconds, bool stood, const mjData* d,
+                   const ExecScene& scene);
+  void holdEnded(plan::Arm a, double t);
+  // A disturbance moved the ring on purpose: the held ring's references start again from here.
+  void rebaseHolds(const mjData* d, const ExecScene& scene);
+  void graspFailed(std::string why) { m_.graspFailures.push_back(std::move(why)); }
   // The ring (world, now) against plan sample `index`.
   void ringAtSample(const sim::Pose& ring, const plan::Sample& s, int index);
 
@@ -59,16 +95,26 @@ class Measurements {
   Measured finish(const Servos& servos, const plan::Plan& p) const;
 
  private:
+  void slip(const mjData* d, const ExecScene& scene);
+
   std::vector<double> jointMax_, jointMaxTime_;
   double groupSq_[4] = {0, 0, 0, 0};
   long groupN_[4] = {0, 0, 0, 0};
   std::map<std::pair<int, int>, double> byCategory_;
+  std::array<int, 2> openHold_{-1, -1};        // per arm: index into m_.holds, -1 none
+  std::array<sim::Pose, 2> holdRef_{};         // per arm: the ring in the tool frame when it stood
   Measured m_;
 };
 
-// The verdict's reasons (empty: passed) from the final ring error, the measurements and the
-// final state of d.
+// The ring's pose in arm a's tool frame (kinematics current).
+sim::Pose ringInTool(const mjData* d, const ExecScene& scene, plan::Arm a);
+// What the ring touches now (categories of the other bodies, sorted, once each).
+std::vector<std::string> ringTouches(const mjModel* m, const mjData* d, const ExecScene& scene);
+
+// The verdict's reasons (empty: passed) from the final ring error and speed, the measurements
+// and the final state of d.
 std::vector<std::string> verdict(const Measured& m, double finalPositionError, double finalAngleError,
-                                 const VerdictLimits& limits, const mjModel* model, const mjData* d);
+                                 double finalSpeed, const VerdictLimits& limits, const mjModel* model,
+                                 const mjData* d);
 
 }  // namespace tangle::exec

@@ -1,6 +1,8 @@
 // execution.json: the verdict and what was measured (docs/robustness.md, docs/plan-format.md).
 #include "exec/executor.hpp"
 
+#include <algorithm>
+
 namespace tangle::exec {
 
 nlohmann::json ExecutionResult::toJson() const {
@@ -13,19 +15,52 @@ nlohmann::json ExecutionResult::toJson() const {
   j["problem"] = problem;
   j["passed"] = passed;
   j["reasons"] = reasons;
+  j["grasp_mode"] = graspMode;
   j["final_ring"] = {{"pose", finalRing.toArray7()},
                      {"goal", goalRing.toArray7()},
                      {"position_error_m", finalPositionError},
                      {"angle_error_rad", finalAngleError},
                      {"max_position_error_m", options.maxFinalPosition},
-                     {"max_angle_error_rad", options.maxFinalAngle}};
+                     {"max_angle_error_rad", options.maxFinalAngle},
+                     {"speed_m_s", finalSpeed},
+                     {"spin_rad_s", finalSpin},
+                     {"max_speed_m_s", options.maxFinalSpeed},
+                     {"settle_s", options.settleTime}};
+  const auto support = [](const SupportRecord& s) {
+    return json{{"planned", s.planned}, {"fixture", s.fixture}, {"touching", s.touching}};
+  };
+  j["support"] = {{"start", support(startSupport)}, {"goal", support(goalSupport)}};
+  json hj = json::array();
+  double worst = 0, worstAngle = 0;
+  for (const HoldRecord& h : holds) {
+    hj.push_back({{"arm", h.arm},
+                  {"grasp", h.grasp},
+                  {"t_grasp", h.tGrasp},
+                  {"grip_wait_s", h.gripSeconds},
+                  {"grip_stood", h.gripStood},
+                  {"t_release", h.tRelease},
+                  {"max_slip_m", h.maxSlip},
+                  {"max_slip_rad", h.maxSlipAngle},
+                  {"grip_depth_m", h.gripDepth}});
+    worst = std::max(worst, h.maxSlip);
+    worstAngle = std::max(worstAngle, h.maxSlipAngle);
+  }
+  j["holds"] = hj;
+  j["max_slip_m"] = worst;
+  j["max_slip_rad"] = worstAngle;
+  j["grip_wait_s"] = gripWait;
+  j["grasp_failures"] = graspFailures;
   json byCat = json::object();
   for (const auto& [k, v] : penetrationByCategory) byCat[k] = v;
   j["penetration"] = {{"max_depth_m", maxPenetration},
                       {"max_allowed_m", options.maxPenetration},
                       {"time_s", penetrationTime},
                       {"pair", penetrationPair},
-                      {"by_category_m", byCat}};
+                      {"by_category_m", byCat},
+                      {"grip_m", gripPenetration},
+                      {"grip_max_allowed_m", options.maxGripPenetration},
+                      {"grip_time_s", gripPenetrationTime},
+                      {"grip_pair", gripPenetrationPair}};
   json tr = json::object();
   for (const GroupTracking& g : tracking)
     tr[g.group] = {{"max_rad", g.maxError}, {"rms_rad", g.rmsError}, {"worst_joint", g.worstJoint},
@@ -60,7 +95,10 @@ nlohmann::json ExecutionResult::toJson() const {
     dj.push_back({{"t", x.t}, {"target", x.target}, {"kind", x.kind}, {"asked_m", x.asked}, {"applied_m", x.applied},
                   {"stopped_by", x.stoppedBy}, {"text", x.text}});
   j["disturbances"] = dj;
-  j["options"] = {{"gravity_compensation", options.gravityCompensation},
+  j["options"] = {{"grasp", graspModeName(options.grasp)},
+                  {"pad_tolerance_m", options.grip.padTolerance},
+                  {"grip_max_wait_s", options.grip.maxWait},
+                  {"gravity_compensation", options.gravityCompensation},
                   {"velocity_feedforward", options.velocityFeedforward},
                   {"settle_time_s", options.settleTime},
                   {"frame_rate", options.frameRate}};

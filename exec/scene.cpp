@@ -37,9 +37,25 @@ ExecScene::ExecScene(const mjModel* m, const std::string& where) : puzzle(sim::P
     for (int b : sim::subtreeBodies(m, palm[a])) hand[a][static_cast<std::size_t>(b)] = 1;
   }
   ringDof = m->jnt_dofadr[puzzle.ringJoint];
+  for (std::size_t a = 0; a < 2; ++a) {
+    const std::string side = a == 0 ? "r" : "l";
+    pads[a] = {mj_name2id(m, mjOBJ_GEOM, (side + "_gripper_l_finger_tip_pad").c_str()),
+               mj_name2id(m, mjOBJ_GEOM, (side + "_gripper_r_finger_tip_pad").c_str())};
+    const int joint = mj_name2id(m, mjOBJ_JOINT, (side + "_gripper_l_finger_joint").c_str());
+    if (joint < 0) continue;
+    gripperDof[a] = m->jnt_dofadr[joint];
+    for (int u = 0; u < m->nu; ++u)
+      if (m->actuator_trntype[u] == mjTRN_JOINT && m->actuator_trnid[2 * u] == joint) gripperActuator[a] = u;
+  }
 }
 
 sim::Pose bodyPose(const mjData* d, int b) { return sim::Pose::fromMujoco(d->xpos + 3 * b, d->xquat + 4 * b); }
+
+sim::Pose sitePose(const mjData* d, int s) {
+  mjtNum q[4];
+  mju_mat2Quat(q, d->site_xmat + 9 * s);
+  return sim::Pose::fromMujoco(d->site_xpos + 3 * s, q);
+}
 
 std::string geomLabel(const mjModel* m, int g) {
   const char* gn = mj_id2name(m, mjOBJ_GEOM, g);

@@ -322,6 +322,12 @@ void printResult(const ExecutionResult& r) {
     std::printf("  tracking %-14s max %.5f rad (%s at %.2f s), rms %.5f rad\n", g.group.c_str(), g.maxError,
                 g.worstJoint.c_str(), g.worstTime, g.rmsError);
   for (const auto& [k, v] : r.penetrationByCategory) std::printf("  penetration %s %.3f mm\n", k.c_str(), v * 1e3);
+  std::printf("  grasp %s, grip penetration %.3f mm at %.3f s (%s), final speed %.3f mm/s\n", r.graspMode.c_str(),
+              r.gripPenetration * 1e3, r.gripPenetrationTime, r.gripPenetrationPair.c_str(), r.finalSpeed * 1e3);
+  for (const auto& h : r.holds)
+    std::printf("  hold %s grasp %d at %.3f s (waited %.3f s, stood %d) until %.3f s: slip %.3f mm / %.5f rad, grip %.3f mm\n",
+                h.arm.c_str(), h.grasp, h.tGrasp, h.gripSeconds, h.gripStood, h.tRelease, h.maxSlip * 1e3,
+                h.maxSlipAngle, h.gripDepth * 1e3);
   for (const std::string& s : r.reasons) std::printf("  reason: %s\n", s.c_str());
 }
 
@@ -507,7 +513,14 @@ TEST(executor, GraspLiftAndReturnPasses) {
   ASSERT_EQ(r.tracking.size(), 4u);
   EXPECT_LT(r.tracking[0].maxError, 0.02);  // right arm
   EXPECT_LT(r.tracking[1].maxError, 0.02);  // left arm (still)
-  EXPECT_NEAR(r.simTime, p.duration() + 0.5, 0.01);
+  // The plan, the wait for the grip (the plan clock stood), the settle.
+  EXPECT_EQ(r.graspMode, "friction");
+  ASSERT_EQ(r.holds.size(), 1u);
+  EXPECT_GT(r.gripWait, 0.1);
+  EXPECT_LT(r.gripWait, 0.2);
+  EXPECT_NEAR(r.simTime, p.duration() + r.gripWait + ExecOptions{}.settleTime, 0.01);
+  EXPECT_LT(r.holds[0].maxSlip, 0.001);
+  EXPECT_LT(r.finalSpeed, 0.001);
   // The ring really moved with the hand: the plan's ring path reaches 2.2 cm from the start.
   double far = 0;
   for (const auto& s : p.samples) far = std::max(far, (s.ring.p - p.startRing.p).norm());
@@ -518,7 +531,7 @@ TEST(executor, GraspLiftAndReturnPasses) {
 }
 
 TEST(executor, FramesArriveAtTheRequestedRateWithOverlayInfo) {
-  // The first 1.5 s of the plan (the approach) at 10 fps: frames at t = 0, 0.1, ... 2.0 (+0.5 settle).
+  // The first 1.5 s of the plan (the approach) at 10 fps: frames at t = 0, 0.1, ... 2.5 (+1 s settle).
   Plan p = cachedPlan();
   while (p.samples.back().t > 1.5) p.samples.pop_back();
   p.events.clear();
@@ -534,7 +547,7 @@ TEST(executor, FramesArriveAtTheRequestedRateWithOverlayInfo) {
   int disturbed = 0;
   o.disturbance = [&](const mjModel*, mjData*, double) { ++disturbed; };
   const ExecutionResult r = execute(p, kScene, o, &sink);
-  const int expected = static_cast<int>(std::floor((p.duration() + 0.5) * 10 + 1e-9)) + 1;
+  const int expected = static_cast<int>(std::floor((p.duration() + o.settleTime) * 10 + 1e-9)) + 1;
   ASSERT_EQ(static_cast<int>(sink.got.size()), expected);
   EXPECT_EQ(r.frames, expected);
   EXPECT_EQ(sink.finished, 1);
