@@ -589,6 +589,63 @@ TEST(executor, TeleportedRingSampleFailsTheVerdict) {
   }
 }
 
+// Fingers opened mid-hold (the gripper commanded open 1 s into the hold, the plan going on):
+// nothing else holds the ring, so it falls out of the hand and the verdict fails.
+TEST(executor, FingersOpenedMidHoldDropTheRing) {
+  const Plan& p = cachedPlan();
+  ASSERT_FALSE(p.events.empty());
+  ModelPtr probe = loadModel(kScene);
+  const int gripper = mj_name2id(probe.get(), mjOBJ_ACTUATOR, "r_gripper");
+  ASSERT_GE(gripper, 0);
+  const double openAt = p.events[0].t + 1.0;
+  ExecOptions o;
+  ASSERT_EQ(o.grasp, GraspMode::Friction);
+  o.disturbance = [&](const mjModel*, mjData* d, double t) {
+    if (t >= openAt) d->ctrl[gripper] = 0.45;  // wide open
+  };
+  const ExecutionResult r = execute(p, kScene, o);
+  printResult(r);
+  EXPECT_FALSE(r.passed);
+  // The plan lifts the ring by only 1 cm: it falls from the hand onto the card's rim and below.
+  EXPECT_GT(r.ringDeviation, 0.02);
+  EXPECT_GT(r.finalPositionError, 0.02);
+  ASSERT_EQ(r.holds.size(), 1u);
+  EXPECT_GT(r.holds[0].maxSlip, 0.02) << "the ring left the hand";
+}
+
+// A weld is made only where both pads touch the tube. The plan as it is passes in weld mode; the
+// same plan with the ring (and the plan's ring) 3 cm further along the approach, past the
+// fingertips, asks for a weld with the pads 3 cm off the tube: no weld, "grasp without contact".
+TEST(executor, WeldNeedsBothPadsOnTheTube) {
+  ExecOptions o;
+  o.grasp = GraspMode::Weld;
+  const ExecutionResult good = execute(cachedPlan(), kScene, o);
+  printResult(good);
+  EXPECT_TRUE(good.passed);
+  EXPECT_EQ(good.graspMode, "weld");
+  ASSERT_EQ(good.holds.size(), 1u);
+  EXPECT_TRUE(good.holds[0].gripStood);
+  EXPECT_EQ(good.gripWait, 0.0);
+
+  Plan p = cachedPlan();
+  // The grasp's approach: from the grasp point 45 deg above the ring's near side to its centre.
+  const double phi = 0.785;
+  const Eigen::Vector3d off = 0.03 * Eigen::Vector3d(std::cos(phi), 0, -std::sin(phi));
+  for (Sample& s : p.samples) s.ring.p += off;
+  p.startRing.p += off;
+  p.goalRing.p += off;
+  const ExecutionResult bad = execute(p, kScene, o);
+  printResult(bad);
+  EXPECT_FALSE(bad.passed);
+  ASSERT_FALSE(bad.reasons.empty());
+  EXPECT_NE(bad.reasons[0].find("grasp without contact"), std::string::npos) << bad.reasons[0];
+  ASSERT_EQ(bad.holds.size(), 1u);
+  EXPECT_FALSE(bad.holds[0].gripStood);
+  const json j = bad.toJson();
+  EXPECT_EQ(j["grasp_mode"], "weld");
+  EXPECT_EQ(j["grasp_failures"].size(), 1u);
+}
+
 TEST(executeCommand, PassingAndFailingRuns) {
   const fs::path good = tempDir("good");
   writeRunDir(good, cachedPlan());

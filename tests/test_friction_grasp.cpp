@@ -4,6 +4,13 @@
 // ring turned out of the hand.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "planner/robot/robot.hpp"
@@ -15,6 +22,7 @@
 #include "sim/world.hpp"
 
 using namespace tangle;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -128,6 +136,44 @@ TEST_F(FrictionGrasp, ShutGripperHoldsTheRingAndOpeningDropsIt) {
   run(0.5);
   mj_forward(m_, d_);
   EXPECT_GT(z0 - d_->xpos[3 * puzzle_.ringBody + 2], 0.2) << "the ring did not fall when the fingers opened";
+}
+
+// FlipReinsert (seed 1: four holds, three hand-offs) solved and executed with friction grasps, no
+// weld: every hold stands, the ring stays in each hand within 2 mm / 0.02 rad through every
+// hand-off, and the run passes the verdict. With the weaker grip of before (kp 20, impratio 10)
+// the ring turns out of the hand (docs/physics.md).
+TEST(FrictionExecution, HoldsThroughHandOffs) {
+  const fs::path out = fs::temp_directory_path() / ("tangle_friction_handoff_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string cmd = std::string("'") + TANGLE_BINARY + "' solve '" + TANGLE_SOURCE_DIR +
+                          "/scenarios/flipreinsert.yaml' --seed 1 --execute --grasp friction --out '" + out.string() +
+                          "' > '" + out.string() + ".log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream log(out.string() + ".log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << text;
+  const auto ex = nlohmann::json::parse(std::ifstream(out / "execution.json"));
+  EXPECT_TRUE(ex["passed"].get<bool>()) << ex["reasons"].dump();
+  EXPECT_EQ(ex["grasp_mode"], "friction");
+  const auto& holds = ex["holds"];
+  ASSERT_GE(holds.size(), 2u);
+  int handOffs = 0;
+  for (size_t i = 0; i < holds.size(); ++i) {
+    const auto& h = holds[i];
+    EXPECT_TRUE(h["grip_stood"].get<bool>()) << h.dump();
+    EXPECT_LT(h["max_slip_m"].get<double>(), 0.002) << h.dump();
+    EXPECT_LT(h["max_slip_rad"].get<double>(), 0.02) << h.dump();
+    EXPECT_GT(h["grip_wait_s"].get<double>(), 0.0) << h.dump();
+    // A hand-off: the next hold begins before this one ends, with the other arm.
+    if (i + 1 < holds.size() && holds[i + 1]["t_grasp"].get<double>() < h["t_release"].get<double>() &&
+        holds[i + 1]["arm"] != h["arm"])
+      ++handOffs;
+  }
+  EXPECT_GE(handOffs, 1);
+  EXPECT_LT(ex["penetration"]["grip_m"].get<double>(), 0.0005);
+  EXPECT_LT(ex["final_ring"]["speed_m_s"].get<double>(), 0.001);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Issue 5's gate: every problem's plan, on two seeds, carried out in MuJoCo physics (gravity on,
-// position servos, grasp welds) ends at the goal with no deep penetration (exec/ verdict),
+// position servos, friction grasps) ends at the goal with no deep penetration (exec/ verdict),
 // and the numbers in execution.json agree with the verdict.
 #include <gtest/gtest.h>
 
@@ -33,6 +33,11 @@ TEST_P(PhysicsProblem, TwoSeedsExecuteToTheGoal) {
     EXPECT_LT(ex["final_ring"]["position_error_m"].get<double>(), 0.005);
     EXPECT_LT(ex["final_ring"]["angle_error_rad"].get<double>(), 0.05);
     EXPECT_LT(ex["penetration"]["max_depth_m"].get<double>(), 0.001);
+    // Friction grasps (the default): the ring held by contact, issue 13's slip and rest targets.
+    EXPECT_EQ(ex["grasp_mode"], "friction");
+    EXPECT_LT(ex["max_slip_m"].get<double>(), 0.002);
+    EXPECT_LT(ex["max_slip_rad"].get<double>(), 0.02);
+    EXPECT_LT(ex["final_ring"]["speed_m_s"].get<double>(), 0.001);
     fs::remove_all(out);
     fs::remove(out.string() + ".log");
   }
