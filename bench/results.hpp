@@ -20,6 +20,7 @@ struct Options {
   double timeLimit = -1;          // <= 0: each scenario's
   int jobs = 1;
   bool execute = false, baselines = false;
+  std::string grasp = "friction";  // with execute: `tangle execute --grasp` (friction or weld)
   std::string out;
 };
 std::vector<std::string> strategiesOf(const Options& o);  // "both": lazy, eager

@@ -197,7 +197,7 @@ void runEach(std::vector<RunResult>& runs, const Options& o, const std::string& 
       r.cpu = e.cpu;
       readReport(r);
       if (o.execute && canExecute && r.success) {
-        active[spawn({tangle, "execute", r.dir}, r.dir + "/execute.log")] = {a.run, true, Clock::now()};
+        active[spawn({tangle, "execute", r.dir, "--grasp", o.grasp}, r.dir + "/execute.log")] = {a.run, true, Clock::now()};
         continue;
       }
     } else {

@@ -50,6 +50,8 @@ Options parse(int argc, char** argv) {
   app.add_option("--time-limit", o.timeLimit, "seconds per solve (default: each scenario's)");
   app.add_option("--jobs", o.jobs, "solves run at a time (changes only the timing)");
   app.add_flag("--execute", o.execute, "also run `tangle execute` on every plan (physics verdict)");
+  app.add_option("--grasp", o.grasp, "with --execute: friction or weld grasps in physics (docs/physics.md)")
+      ->check(CLI::IsMember({"friction", "weld"}));
   app.add_flag("--baselines", o.baselines, "also run bench_ring (level 1 against OMPL planners from scratch)");
   app.add_option("--out", o.out, "output folder")->required();
   try {

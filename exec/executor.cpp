@@ -1,5 +1,7 @@
 #include "exec/executor.hpp"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -15,6 +17,13 @@
 
 namespace tangle::exec {
 namespace {
+
+// The playback thread's CPU time: the simulation's speed on a shared machine.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 void checkOptions(const ExecOptions& o) {
   if (!(o.frameRate > 0) || !std::isfinite(o.frameRate))
@@ -73,6 +82,7 @@ class Playback {
 
   ExecutionResult run() {
     const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = threadCpuSeconds();
     for (long step = 0; step <= nSteps_; ++step) {
       const double t = static_cast<double>(step) * dt_;
       d_->time = t;
@@ -102,6 +112,7 @@ class Playback {
     }
     if (sink_) sink_->finish();
     r_.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    r_.cpuTime = threadCpuSeconds() - cpu0;
     return finish();
   }
 

@@ -112,6 +112,7 @@ struct ExecutionResult : Measured {
   int samples = 0, events = 0, grasps = 0, releases = 0, frames = 0;
   long steps = 0;
   double timestep = 0, simTime = 0, wallTime = 0;
+  double cpuTime = 0;  // s of the playback thread's CPU (the step loop, frames included)
   ExecOptions options;
   std::vector<ReplanRecord> replans;
   std::vector<AppliedDisturbance> disturbancesApplied;

@@ -85,6 +85,8 @@ nlohmann::json ExecutionResult::toJson() const {
   j["sim_time_s"] = simTime;
   j["wall_time_s"] = wallTime;
   j["realtime_factor"] = wallTime > 0 ? simTime / wallTime : 0.0;
+  j["cpu_time_s"] = cpuTime;
+  j["sim_per_cpu_s"] = cpuTime > 0 ? simTime / cpuTime : 0.0;
   json rp = json::array();
   for (const ReplanRecord& x : replans)
     rp.push_back({{"t", x.t}, {"reason", x.reason}, {"seconds", x.seconds}, {"success", x.success}, {"failure", x.failure}});
