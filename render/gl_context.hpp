@@ -22,6 +22,9 @@ class GlContext {
 
   // Makes this context current on the calling thread (cheap if it already is).
   virtual void makeCurrent() = 0;
+  // Waits until every GL command issued on this context is done (glFinish): a stage timer
+  // around draw calls then measures the drawing, not just the queueing.
+  virtual void finish() = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;
 
@@ -32,5 +35,11 @@ class GlContext {
 // Creates an off-screen context with its own RGBA8 default framebuffer of the given size,
 // 24-bit depth and 8-bit stencil, and makes it current. Throws std::runtime_error on failure.
 std::unique_ptr<GlContext> makeOffscreenGlContext(int width, int height);
+
+// Asks the GL implementation to rasterize on the thread that draws, without helper threads, for
+// processes that draw on several contexts at once (one thread each). OSMesa/llvmpipe: sets
+// LP_NUM_THREADS=0 unless the user set it; llvmpipe reads it once, when the process makes its
+// first context, so later calls change nothing.
+void preferRasterizingOnCallingThread();
 
 }  // namespace tangle::render

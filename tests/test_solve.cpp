@@ -2,6 +2,7 @@
 // the test-side validator (tests/plan_validator.hpp), which shares no code with the planner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -99,17 +100,61 @@ TEST(Solve, ReportSaysWhichPhaseFailed) {
 }
 
 TEST(Solve, TimeLimitStopsLevelTwo) {
+  // The limit is cut from this machine's own solve, so a faster machine cannot finish inside it:
+  // the model set-up (which cannot be interrupted) plus a third of the planning that follows.
+  const fs::path full = tmpDir("limit_full");
+  ASSERT_EQ(solve("centerhook", 1, full), 0) << full;
+  const nlohmann::json whole = nlohmann::json::parse(std::ifstream(full / "report.json"));
+  const double setup0 = whole["time"]["setup"].get<double>(), total0 = whole["time"]["total"].get<double>();
+  const double limit = setup0 + (total0 - setup0) / 3;
+  fs::remove_all(full);
+
   const fs::path out = tmpDir("limit");
-  // CenterHook's level 2 (nine hand-offs) takes several seconds; a 1 s limit ends it mid-search.
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = solve("centerhook", 1, out, "--time-limit 1");
+  const int rc = solve("centerhook", 1, out, "--time-limit " + std::to_string(limit));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(rc, 1);
+  EXPECT_EQ(rc, 1) << "a full solve took " << total0 << " s, limit " << limit << " s";
   nlohmann::json rep = nlohmann::json::parse(std::ifstream(out / "report.json"));
   EXPECT_FALSE(rep["success"].get<bool>());
   EXPECT_EQ(rep["failed_phase"], "time_limit") << rep.dump();
-  // T + 10 %, plus a generous margin for a loaded machine; the process adds start-up and writing.
-  EXPECT_LT(rep["time"]["total"].get<double>(), 1.1 + 0.5) << rep.dump();
-  EXPECT_LT(wall, 1.1 + 3.0);
+  // Past the limit (or the set-up, if a loaded machine made it outlast the limit), T + 10 % plus a
+  // margin for the process's start-up and writing.
+  const double setup = rep["time"]["setup"].get<double>();
+  const double bound = std::max(limit, setup) * 1.1 + 0.5;
+  EXPECT_LT(rep["time"]["total"].get<double>(), bound) << rep.dump();
+  EXPECT_LT(wall, bound + 3.0);
+  if (setup + rep["time"]["ring_planning"].get<double>() < limit) {
+    // Level 2 had time to start, so the limit stopped it there.
+    EXPECT_GT(rep["time"]["grasp_search"].get<double>() + rep["time"]["arm_planning"].get<double>(), 0.0)
+        << rep.dump();
+  }
   fs::remove_all(out);
+}
+
+// The plan is a function of the seed alone: one thread instead of two (the retreat planned
+// after the approach instead of beside it, every candidate on one thread), or two threads on
+// one core (other interleavings), must give the same plan.json byte for byte.
+TEST(Solve, PlanDoesNotDependOnThreadsOrTiming) {
+  const fs::path two = tmpDir("thr2"), one = tmpDir("thr1"), core = tmpDir("core1");
+  ASSERT_EQ(solve("centerhook", 2, two), 0);
+  ASSERT_EQ(solve("centerhook", 2, one, "--threads 1"), 0);
+  auto text = [](const fs::path& d) {
+    std::ifstream f(d / "plan.json");
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  const std::string a = text(two);
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == text(one)) << "plan.json differs between --threads 2 and --threads 1 (CenterHook seed 2)";
+  if (std::system("command -v taskset > /dev/null 2>&1") == 0) {
+    const std::string cmd = "taskset -c 0 " + std::string(TANGLE_BINARY) + " solve " + src("scenarios/centerhook.yaml") +
+                            " --seed 2 --out " + core.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_TRUE(a == text(core)) << "plan.json differs when both threads share one core (CenterHook seed 2)";
+  }
+  nlohmann::json rep = nlohmann::json::parse(std::ifstream(two / "report.json"));
+  EXPECT_GT(rep["time"]["recheck"].get<double>(), 0.0) << rep.dump();
+  for (const auto& d : {two, one, core}) {
+    fs::remove_all(d);
+    fs::remove(d.string() + ".log");
+  }
 }

@@ -1,8 +1,10 @@
-// Video output (render/video): ffmpeg pipe, frame PNGs, and `tangle render` on a short run.
+// Video output (render/video): ffmpeg pipe, frame PNGs, the render pipeline's frame order across
+// render threads, and `tangle render` on a short run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,22 +13,27 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/png_writer.hpp"
+#include "render/quality.hpp"
 #include "render/video.hpp"
 #include "sim/error.hpp"
 #include "plan/plan.hpp"
 #include "sim/world.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using tangle::InputError;
+using testutil::slurp;
 using tangle::render::Image;
 using tangle::render::VideoWriter;
 
 namespace {
 
 const std::string kScene = std::string(TANGLE_SOURCE_DIR) + "/models/scene.xml";
+const std::string kColors = std::string(TANGLE_SOURCE_DIR) + "/tests/fixtures/render_colors.xml";
 
 fs::path tempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("tangle_test_video_" + std::to_string(::getpid())) / name;
@@ -125,6 +132,32 @@ tangle::plan::Plan shortPlan() {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// DIR/scene.xml for shortPlan(): the scene model as one file.
+void writeScene(const fs::path& dir) {
+  tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
+  char err[512] = "";
+  ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
+}
+
+// Every frame of a video decoded to RGB (ffmpeg), w x h each.
+std::vector<Image> decodeVideo(const fs::path& video, int w, int h) {
+  const std::string raw = capture("ffmpeg -v error -i '" + video.string() + "' -f rawvideo -pix_fmt rgb24 -");
+  const size_t bytes = static_cast<size_t>(w) * h * 3;
+  std::vector<Image> frames;
+  for (size_t at = 0; at + bytes <= raw.size(); at += bytes) {
+    Image img{w, h, {}};
+    img.rgb.assign(raw.begin() + static_cast<long>(at), raw.begin() + static_cast<long>(at + bytes));
+    frames.push_back(std::move(img));
+  }
+  return frames;
+}
+
+double meanAbsDiff(const Image& a, const Image& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(static_cast<int>(a.rgb[i]) - static_cast<int>(b.rgb[i]));
+  return sum / static_cast<double>(a.rgb.size());
+}
+
 }  // namespace
 
 TEST(videoWriter, EncodesTheFramesItIsGiven) {
@@ -162,6 +195,7 @@ TEST(videoWriter, WrongFrameSizeAndFfmpegFailureAreErrors) {
     w.write(gradient(32, 32, 0));
     w.close();
   }
+  EXPECT_THROW(VideoWriter((dir / "c.mp4").string(), 32, 32, 5, "fast; rm -rf x"), InputError);
   // A folder that does not exist: ffmpeg cannot open its output and exits non-zero.
   VideoWriter bad((dir / "missing" / "b.mp4").string(), 32, 32, 5);
   try {
@@ -217,13 +251,116 @@ TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
   EXPECT_EQ(tangle::render::overlayLines(f)[2], "phase: retreat (held: right)");
 }
 
+// The pipeline on its own: frames of a moving sphere given to a RenderSink with two render
+// threads, every even frame held back on its render thread so that odd frames finish first.
+// Each PNG must be exactly the picture of its own state, and the video must show them in order.
+TEST(renderSink, FramesStayInOrderAcrossRenderThreads) {
+  using namespace tangle;
+  const fs::path dir = tempDir("sink");
+  sim::ModelPtr model = sim::loadModel(kColors);
+  const mjModel* m = model.get();
+  sim::DataPtr data = sim::makeData(m);
+  const int w = 96, h = 64, n = 12;
+  const render::RenderQuality quality = render::renderQuality("default");
+  auto place = [&](int k) {
+    data->qpos[0] = -0.9 + 0.15 * k;  // the sphere ("ring", free joint) slides along x
+    mj_forward(m, data.get());
+  };
+  std::vector<Image> reference;
+  {
+    render::OffscreenRenderer r(m, w, h, "fixture", quality);
+    for (int k = 0; k < n; ++k) {
+      place(k);
+      reference.push_back(r.render(data.get(), render::CameraSpec::named("front")));
+    }
+  }
+  for (int k = 1; k < n; ++k) ASSERT_GT(meanAbsDiff(reference[k], reference[k - 1]), 0.5) << k;
+
+  render::RenderSinkOptions o;
+  o.width = w;
+  o.height = h;
+  o.fps = 10;
+  o.camera = render::CameraSpec::named("front");
+  o.quality = quality;
+  o.renderThreads = 2;
+  o.framesDir = (dir / "frames").string();
+  o.videoPath = (dir / "v.mp4").string();
+  o.progress = false;
+  o.where = kColors;
+  o.afterRender = [](int index) {
+    if (index % 2 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  };
+  render::RenderSink sink(o);
+  for (int k = 0; k < n; ++k) {
+    place(k);
+    sim::FrameInfo fi;
+    fi.m = m;
+    fi.d = data.get();
+    fi.frameIndex = k;
+    fi.frameCount = n;
+    fi.time = k / 10.0;
+    sink.frame(fi);
+  }
+  sink.finish();
+  EXPECT_EQ(sink.frames(), n);
+  EXPECT_EQ(sink.renderThreads(), 2);
+
+  for (int k = 0; k < n; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    EXPECT_EQ(render::readPng((dir / "frames" / name).string()).rgb, reference[k].rgb) << name;
+  }
+  const std::vector<Image> video = decodeVideo(dir / "v.mp4", w, h);
+  ASSERT_EQ(static_cast<int>(video.size()), n);
+  for (int k = 0; k < n; ++k) {  // H.264 is lossy: frame k is nearest to picture k
+    int best = 0;
+    for (int j = 1; j < n; ++j)
+      if (meanAbsDiff(video[k], reference[j]) < meanAbsDiff(video[k], reference[best])) best = j;
+    EXPECT_EQ(best, k) << "video frame " << k;
+  }
+}
+
+TEST(renderSink, RenderThreadErrorsReachTheCaller) {
+  using namespace tangle;
+  const fs::path dir = tempDir("sinkerror");
+  // A folder where frame 3's PNG should go: writing it fails on a render thread.
+  fs::create_directories(dir / "frames" / "frame_00003.png");
+  sim::ModelPtr model = sim::loadModel(kColors);
+  sim::DataPtr data = sim::makeData(model.get());
+  mj_forward(model.get(), data.get());
+  render::RenderSinkOptions o;
+  o.width = 64;
+  o.height = 48;
+  o.quality = render::renderQuality("draft");
+  o.renderThreads = 2;
+  o.framesDir = (dir / "frames").string();
+  o.progress = false;
+  render::RenderSink sink(o);
+  auto run = [&] {
+    for (int k = 0; k < 40; ++k) {
+      sim::FrameInfo fi;
+      fi.m = model.get();
+      fi.d = data.get();
+      fi.frameIndex = k;
+      fi.frameCount = 40;
+      sink.frame(fi);
+    }
+    sink.finish();
+  };
+  try {
+    run();
+    ADD_FAILURE() << "the failed PNG was not reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame_00003.png"), std::string::npos) << e.what();
+  }
+  render::RenderSinkOptions tooMany;
+  tooMany.renderThreads = render::kMaxRenderThreads + 1;
+  EXPECT_THROW(render::RenderSink{tooMany}, InputError);
+}
+
 TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   const fs::path dir = tempDir("run");
-  {
-    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
-    char err[512] = "";
-    ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
-  }
+  ASSERT_NO_FATAL_FAILURE(writeScene(dir));
   const tangle::plan::Plan plan = shortPlan();
   tangle::plan::writePlan((dir / "plan.json").string(), plan);
   // A stale frame from an earlier, longer render must not survive.
@@ -260,18 +397,71 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_EQ(j["frames"].get<int>(), expected);
   EXPECT_TRUE(j["passed"].get<bool>()) << j["reasons"].dump();
+  EXPECT_NE(out.find("quality default"), std::string::npos) << out;
   // Not a terminal here: plain progress lines, not a bar.
   EXPECT_NE(out.find("render: "), std::string::npos) << out;
   EXPECT_EQ(out.find('\r'), std::string::npos);
 }
 
+// The same plan gives the same frames and the same video whatever the number of render threads
+// (frames rendered on other GL contexts, finished out of turn, reassembled in order), and
+// `--frame K --out` gives frame K's picture.
+TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
+  const fs::path base = tempDir("threads");
+  ASSERT_NO_FATAL_FAILURE(writeScene(base));
+  tangle::plan::writePlan((base / "plan.json").string(), shortPlan());
+  const int w = 160, h = 120, expected = 21;
+  std::vector<std::vector<std::string>> pngs;  // per thread count, the PNG bytes of each frame
+  std::vector<std::vector<Image>> videos;
+  for (int threads : {1, 2, 3}) {
+    const fs::path dir = base / ("t" + std::to_string(threads));
+    fs::create_directories(dir);
+    fs::copy_file(base / "scene.xml", dir / "scene.xml");
+    fs::copy_file(base / "plan.json", dir / "plan.json");
+    int rc = -1;
+    const std::string out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --size 160x120 --fps 10" +
+                                        " --render-threads " + std::to_string(threads) + " 2>&1",
+                                    &rc);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find(std::to_string(threads) + " render threads"), std::string::npos) << out;
+    std::vector<std::string> frames;
+    for (int k = 0; k < expected; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", k);
+      frames.push_back(slurp(dir / "frames" / name));
+      ASSERT_FALSE(frames.back().empty()) << name;
+    }
+    pngs.push_back(frames);
+    videos.push_back(decodeVideo(dir / "video.mp4", w, h));
+    ASSERT_EQ(static_cast<int>(videos.back().size()), expected);
+  }
+  // The frames differ from each other (the arm moves), so a shuffled order could not pass.
+  EXPECT_NE(pngs[0][0], pngs[0][15]);
+  for (size_t t = 1; t < pngs.size(); ++t) {
+    for (int k = 0; k < expected; ++k) {
+      EXPECT_EQ(pngs[t][k], pngs[0][k]) << "frame " << k << " with " << t + 1 << " render threads";
+      EXPECT_EQ(videos[t][k].rgb, videos[0][k].rgb) << "video frame " << k << " with " << t + 1 << " render threads";
+    }
+  }
+  int rc = -1;
+  const fs::path one = base / "frame15.png";
+  const std::string out = capture(quote(TANGLE_BINARY) + " render " + quote((base / "t2").string()) +
+                                      " --size 160x120 --fps 10 --frame 15 --out " + quote(one.string()) + " 2>&1",
+                                  &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(tangle::render::readPng(one.string()).rgb,
+            tangle::render::readPng((base / "t1" / "frames" / "frame_00015.png").string()).rgb);
+  const std::string beyond = capture(quote(TANGLE_BINARY) + " render " + quote((base / "t2").string()) +
+                                         " --size 160x120 --fps 10 --frame 21 --out " + quote(one.string()) + " 2>&1",
+                                     &rc);
+  EXPECT_EQ(rc, 2) << beyond;
+  EXPECT_NE(beyond.find("--frame"), std::string::npos) << beyond;
+  EXPECT_NE(beyond.find("21 frames"), std::string::npos) << beyond;
+}
+
 TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
   const fs::path dir = tempDir("badargs");
-  {
-    tangle::sim::ModelPtr m = tangle::sim::loadModel(kScene);
-    char err[512] = "";
-    ASSERT_TRUE(mj_saveLastXML((dir / "scene.xml").c_str(), m.get(), err, sizeof err)) << err;
-  }
+  ASSERT_NO_FATAL_FAILURE(writeScene(dir));
   tangle::plan::writePlan((dir / "plan.json").string(), shortPlan());
   int rc = -1;
   std::string out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) +
@@ -283,4 +473,11 @@ TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
   EXPECT_EQ(rc, 2) << out;
   out = capture(quote(TANGLE_BINARY) + " render " + quote((dir / "nothere").string()) + " 2>&1", &rc);
   EXPECT_EQ(rc, 2) << out;
+  out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --quality ultra 2>&1", &rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("--quality"), std::string::npos) << out;
+  EXPECT_NE(out.find("'ultra'"), std::string::npos) << out;
+  out = capture(quote(TANGLE_BINARY) + " render " + quote(dir.string()) + " --render-threads 9 2>&1", &rc);
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_NE(out.find("--render-threads"), std::string::npos) << out;
 }
