@@ -163,15 +163,25 @@ void WeldConstraints::release(const mjData* d, plan::Arm a, bool toSupport, plan
   fixtureAtGoal(d, toSupport, goalSupport);
 }
 
-void WeldConstraints::ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) {
+std::string WeldConstraints::ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) {
   if (holder == plan::Holder::None) {
     fixtureAt(ring);
-    return;
+    return "";
   }
-  // One gripper holds (a push waits out hand-offs): its weld takes the ring where it now is.
+  // One gripper holds (a push waits out hand-offs) and the ring is already where the slip put
+  // it: the weld is made again there, if both pads still touch the tube.
   const plan::Arm a = holder == plan::Holder::Left ? plan::Arm::Left : plan::Arm::Right;
   const std::size_t i = static_cast<std::size_t>(plan::index(a));
-  if (welded_[i]) weldAt(m_, grasp_[i], bodyPose(d, scene_.palmOf(a)), ring);
+  if (!welded_[i]) return "";
+  const std::array<double, 2> gap = padDistances(m_, d, scratch_.get(), scene_, a, o_.padTolerance);
+  if (std::isfinite(gap[0]) && std::isfinite(gap[1])) {
+    weldAtCurrentPose(m_, d, grasp_[i]);
+    return "";
+  }
+  m_->eq_active[grasp_[i]] = 0;
+  welded_[i] = false;
+  return std::string("grasp without contact: ") + armWord(a) + " gripper at t = " + fmt("%.3f", d->time) +
+         " s, a pad more than " + fmt("%.1f", o_.padTolerance * 1e3) + " mm from the tube after the slip (weld off)";
 }
 
 // ------------------------------------------------------------------ friction grasps
@@ -223,9 +233,10 @@ void FrictionConstraints::release(const mjData* d, plan::Arm a, bool toSupport, 
   fixtureAtGoal(d, toSupport, goalSupport);
 }
 
-void FrictionConstraints::ringMoved(const mjData*, plan::Holder holder, const sim::Pose& ring) {
-  // Held: the pads hold it where the disturbance left it.
+std::string FrictionConstraints::ringMoved(const mjData*, plan::Holder holder, const sim::Pose& ring) {
+  // Held: the ring is already where the slip put it, between the shut pads.
   if (holder == plan::Holder::None) fixtureAt(ring);
+  return "";
 }
 
 }  // namespace tangle::exec

@@ -55,9 +55,10 @@ class RingConstraints {
   // Arm `a` opens. `toSupport`: the last release of the plan, after which the goal support takes
   // the ring.
   virtual void release(const mjData* d, plan::Arm a, bool toSupport, plan::Support goalSupport) = 0;
-  // A disturbance put the ring at `ring` (world) while `holder` held it (None: on its support);
-  // the constraint now holds it there.
-  virtual void ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) = 0;
+  // A disturbance put the ring at `ring` (world) while `holder` held it (None: on its support;
+  // held: d's ring is already there, kinematics current); the constraint now holds it there.
+  // Returns "" or why the hold is lost (weld: a pad no longer on the tube), which fails the verdict.
+  virtual std::string ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) = 0;
   // Whether a contact between two bodies is the grip's own (the holding gripper on the ring):
   // measured as the grip's penetration, bounded on its own.
   bool contactAllowed(int body1, int body2, plan::Holder holder) const;
@@ -98,7 +99,7 @@ class WeldConstraints : public RingConstraints {
   void start(const mjData* d, plan::Support startSupport) override;
   std::string grasp(const mjData* d, plan::Arm a) override;
   void release(const mjData* d, plan::Arm a, bool toSupport, plan::Support goalSupport) override;
-  void ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) override;
+  std::string ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) override;
 
  private:
   GripOptions o_;
@@ -123,7 +124,7 @@ class FrictionConstraints : public RingConstraints {
   void gripStood(const mjData* d, plan::Arm a) override;
   void command(mjData* d) const override;
   void release(const mjData* d, plan::Arm a, bool toSupport, plan::Support goalSupport) override;
-  void ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) override;
+  std::string ringMoved(const mjData* d, plan::Holder holder, const sim::Pose& ring) override;
 
  private:
   GripOptions o_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "sim/collision.hpp"
@@ -42,6 +43,37 @@ PushStop pushUntilContact(double length, const std::function<std::pair<CheckResu
     if (!c.valid && c.depth > before + 1e-5) return {static_cast<double>(i - 1) / n, std::move(desc)};
   }
   return {};
+}
+
+// The point of the tube's centre line (ring frame) nearest to p (ring frame).
+Eigen::Vector3d nearestOnCentreLine(const sim::RingGeometry& g, const Eigen::Vector3d& p) {
+  Eigen::Vector3d best = p;
+  double bestSq = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : g.axes) {
+    const Eigen::Vector3d ab = b - a;
+    const double len = ab.squaredNorm();
+    const double u = len > 0 ? std::clamp((p - a).dot(ab) / len, 0.0, 1.0) : 0.0;
+    const Eigen::Vector3d c = a + u * ab;
+    if ((c - p).squaredNorm() < bestSq) {
+      bestSq = (c - p).squaredNorm();
+      best = c;
+    }
+  }
+  return best;
+}
+
+// The ring turned by `angle` about its own axis with the tube sliding through the pads at
+// `tool` (world): the pads keep the tube's centre line where it was between them. The ring is a
+// polygon of capsules whose centre line lies up to R (1 - cos(half a segment's angle)) inside
+// its circle (0.9 mm on the shipped ring), so a bare turn would push the tube up to that far
+// into one pad; the turned ring is shifted so that the centre line's point nearest the tool is
+// where it was.
+sim::Pose slidThroughPads(const sim::RingGeometry& g, const sim::Pose& ring, double angle, const Eigen::Vector3d& tool) {
+  const Eigen::Vector3d before = ring * nearestOnCentreLine(g, ring.inverse() * tool);
+  sim::Pose p = ring;
+  p.q = (ring.q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()))).normalized();
+  for (int it = 0; it < 4; ++it) p.p += before - p * nearestOnCentreLine(g, p.inverse() * tool);
+  return p;
 }
 
 // "t=4.500 ring slip 10.0 of 10.0 mm (stopped: ...)"
@@ -139,22 +171,22 @@ void Disturbances::applyDue(double t, const World& w, plan::Holder holder, plan:
 AppliedDisturbance Disturbances::pushRing(double t, const World& w, const DisturbanceSpec& ds,
                                           plan::Holder holder) const {
   const mjModel* m = w.m;
-  const mjData* d = w.d;
+  mjData* d = w.d;
   const sim::Puzzle& puzzle = w.scene.puzzle;
   AppliedDisturbance ad;
   ad.t = t;
   std::vector<double> q(d->qpos, d->qpos + m->nq);
   const sim::Pose ring = bodyPose(d, puzzle.ringBody);
   const plan::Arm arm = holder == plan::Holder::Left ? plan::Arm::Left : plan::Arm::Right;
+  const Eigen::Vector3d tool(d->site_xpos + 3 * w.scene.toolSite[static_cast<size_t>(plan::index(arm))]);
   // A move of the ring: a turn about its own axis (slip), or a translation (push).
   const Eigen::Vector3d shift = ds.offset;
   double slip = ds.slip;
   const bool held = holder != plan::Holder::None;
   if (held && !ds.bySlip) {
     // Only the tube's own direction at the grasp gets through the pads.
-    const int site = w.scene.toolSite[static_cast<size_t>(plan::index(arm))];
-    const Eigen::Vector3d tool = ring.inverse() * Eigen::Vector3d(d->site_xpos + 3 * site);
-    const Eigen::Vector3d tangentLocal = Eigen::Vector3d(-tool.y(), tool.x(), 0).normalized();
+    const Eigen::Vector3d toolLocal = ring.inverse() * tool;
+    const Eigen::Vector3d tangentLocal = Eigen::Vector3d(-toolLocal.y(), toolLocal.x(), 0).normalized();
     slip = ds.offset.dot(ring.q * tangentLocal);
   }
   const bool turn = held || ds.bySlip;
@@ -162,10 +194,11 @@ AppliedDisturbance Disturbances::pushRing(double t, const World& w, const Distur
   ad.kind = held ? "slip" : "push";
   ad.asked = turn ? std::abs(slip) : shift.norm();
   auto movedBy = [&](double f) {
+    const double angle = f * slip / puzzle.ring.centreRadius;
+    if (held) return slidThroughPads(puzzle.ring, ring, angle, tool);
     sim::Pose p = ring;
     if (turn)
-      p.q = (ring.q * Eigen::Quaterniond(Eigen::AngleAxisd(f * slip / puzzle.ring.centreRadius,
-                                                           Eigen::Vector3d::UnitZ()))).normalized();
+      p.q = (ring.q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()))).normalized();
     else
       p.p += f * shift;
     return p;
@@ -184,7 +217,19 @@ AppliedDisturbance Disturbances::pushRing(double t, const World& w, const Distur
   });
   ad.applied = stop.fraction * ad.asked;
   ad.stoppedBy = stop.stoppedBy;
-  w.constraints.ringMoved(d, holder, movedBy(stop.fraction));
+  const sim::Pose moved = movedBy(stop.fraction);
+  if (held) {
+    // The slip is imposed: the ring is put where it slid to, the grip stays shut on it. Its
+    // velocity stays the hand's (the free joint's angular velocity is in the body frame, which
+    // turned by the slip).
+    const int adr = puzzle.ringQposAdr;
+    moved.toMujoco(d->qpos + adr, d->qpos + adr + 3);
+    mjtNum* omega = d->qvel + w.scene.ringDof + 3;
+    const Eigen::Vector3d local = (moved.q.conjugate() * ring.q) * Eigen::Vector3d(omega[0], omega[1], omega[2]);
+    for (int k = 0; k < 3; ++k) omega[k] = local[k];
+    mj_kinematics(m, d);
+  }
+  ad.failure = w.constraints.ringMoved(d, holder, moved);
   ad.text = describeApplied(ad);
   return ad;
 }

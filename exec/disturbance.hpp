@@ -23,7 +23,9 @@ namespace tangle::exec {
 //  - ring held by one gripper: a slip. The pads let the tube slide through them and hold it
 //    otherwise, so the ring turns about its own axis until the tube has slid `slip` metres
 //    through the hand (signed, + = counter-clockwise about the ring's z); an offset dx/dy/dz
-//    is projected onto the tube's direction at the grasp. That gripper's hold is re-anchored.
+//    is projected onto the tube's direction at the grasp. The ring is put there (its pose in
+//    the tool frame is now off the plan's grasp: the executor sees the deviation and replans)
+//    and the grip stays shut on it (a weld is made again there if both pads still touch).
 //  - ring on its fixture (nobody holds it): the fixture is re-anchored at the moved pose
 //    (moved by the offset, or turned about its axis by slip / R).
 //  - ring during a hand-off (both hold): the push waits until one gripper holds.
@@ -47,6 +49,7 @@ struct AppliedDisturbance {
   double applied = 0;        // m: how far it moved before contact stopped it
   std::string stoppedBy;     // the contact that stopped it ("" if it went the whole way)
   std::string text;          // "t=4.500 ring slip 10.0 of 10.0 mm"
+  std::string failure;       // "" or why the hold was lost (RingConstraints::ringMoved)
 };
 // "t=4.5,target=ring,dx=0.01" or "frac=0.4,target=card,dy=-0.01"; throws InputError.
 DisturbanceSpec parseDisturbance(const std::string& text);

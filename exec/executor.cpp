@@ -92,7 +92,9 @@ class Playback {
                              [&](std::string why) { replanning_.request(t, std::move(why)); });
       if (disturbances_.applied().size() != disturbed) {
         mj_kinematics(m_, d_);
-        measurements_.rebaseHolds(d_, scene_);
+        measurements_.rebaseHolds(d_, scene_, o_.imposedRelax);
+        for (size_t k = disturbed; k < disturbances_.applied().size(); ++k)
+          if (!disturbances_.applied()[k].failure.empty()) measurements_.graspFailed(disturbances_.applied()[k].failure);
       }
       if (replanning_.due(t, d_, scene_)) replanNow(t);
       const bool still = replanning_.pending() || grip_.waiting;

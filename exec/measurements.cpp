@@ -24,12 +24,17 @@ void Measurements::step(double t, const mjModel* m, const mjData* d, const Servo
     const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
     const double depth = -con.dist;
     if (constraints.contactAllowed(b1, b2, holder)) {
+      bool imposed = false;
       for (std::size_t a = 0; a < 2; ++a)
         if (openHold_[a] >= 0 && (scene.hand[a][static_cast<size_t>(b1)] || scene.hand[a][static_cast<size_t>(b2)])) {
           HoldRecord& h = m_.holds[static_cast<size_t>(openHold_[a])];
-          h.gripDepth = std::max(h.gripDepth, depth);
+          // Just after an imposed slip the pads sit where the slip put the tube (deeper where
+          // they span a joint of the capsule chain): the disturbance's depth, not physics'.
+          imposed = t < imposedUntil_[a] - 1e-9;
+          double& slot = imposed ? h.imposedGripDepth : h.gripDepth;
+          slot = std::max(slot, depth);
         }
-      if (depth > m_.gripPenetration) {
+      if (!imposed && depth > m_.gripPenetration) {
         m_.gripPenetration = depth;
         m_.gripPenetrationTime = t;
         m_.gripPenetrationPair = geomLabel(m, con.geom1) + " vs " + geomLabel(m, con.geom2);
@@ -79,9 +84,17 @@ void Measurements::holdEnded(plan::Arm a, double t) {
   openHold_[i] = -1;
 }
 
-void Measurements::rebaseHolds(const mjData* d, const ExecScene& scene) {
-  for (std::size_t a = 0; a < 2; ++a)
-    if (openHold_[a] >= 0) holdRef_[a] = ringInTool(d, scene, a == 0 ? plan::Arm::Right : plan::Arm::Left);
+void Measurements::rebaseHolds(const mjData* d, const ExecScene& scene, double imposedRelax) {
+  for (std::size_t a = 0; a < 2; ++a) {
+    if (openHold_[a] < 0) continue;
+    const sim::Pose now = ringInTool(d, scene, a == 0 ? plan::Arm::Right : plan::Arm::Left);
+    HoldRecord& h = m_.holds[static_cast<size_t>(openHold_[a])];
+    const double dp = (now.p - holdRef_[a].p).norm(), da = sim::angleBetween(now.q, holdRef_[a].q);
+    h.imposedSlip += dp;
+    h.imposedSlipAngle += da;
+    if (dp > 0 || da > 0) imposedUntil_[a] = d->time + imposedRelax;
+    holdRef_[a] = now;
+  }
 }
 
 sim::Pose ringInTool(const mjData* d, const ExecScene& scene, plan::Arm a) {
@@ -163,6 +176,11 @@ std::vector<std::string> verdict(const Measured& r, double finalPositionError, d
     reasons.push_back("grip penetration " + fmt("%.2f", r.gripPenetration * 1e3) + " mm at t = " +
                       fmt("%.3f", r.gripPenetrationTime) + " s: " + r.gripPenetrationPair + " (max " +
                       fmt("%.2f", o.maxGripPenetration * 1e3) + " mm)");
+  for (const HoldRecord& h : r.holds)
+    if (h.maxSlip > o.maxSlip || h.maxSlipAngle > o.maxSlipAngle)
+      reasons.push_back("the ring slipped " + fmt("%.2f", h.maxSlip * 1e3) + " mm / " + fmt("%.4f", h.maxSlipAngle) +
+                        " rad in the " + h.arm + " hold from t = " + fmt("%.3f", h.tGrasp) + " s (max " +
+                        fmt("%.2f", o.maxSlip * 1e3) + " mm / " + fmt("%.4f", o.maxSlipAngle) + " rad)");
   if (finalSpeed > o.maxFinalSpeed)
     reasons.push_back("the ring still moves at the end: " + fmt("%.2f", finalSpeed * 1e3) + " mm/s (max " +
                       fmt("%.2f", o.maxFinalSpeed * 1e3) + " mm/s)");

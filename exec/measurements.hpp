@@ -32,8 +32,14 @@ struct HoldRecord {
   double gripSeconds = 0;    // s the plan clock waited for the grip (friction; 0 for a weld)
   bool gripStood = true;     // friction: the grip stood within the wait
   double tRelease = -1;      // s; -1: still held at the end
-  // The largest slip: the ring's pose in the tool frame against that pose when the grip stood.
+  // The largest slip physics caused: the ring's pose in the tool frame against that pose when
+  // the grip stood (after a disturbance's slip: against where the slip put it).
   double maxSlip = 0, maxSlipAngle = 0;  // m, rad
+  // The slip disturbances imposed in this hold (summed): the ring's pose in the tool frame
+  // just after against just before.
+  double imposedSlip = 0, imposedSlipAngle = 0;  // m, rad
+  double imposedGripDepth = 0;  // m, deepest holding-hand/ring contact in the relax time after
+                                // an imposed slip (VerdictLimits::imposedRelax; not in gripDepth)
   double gripDepth = 0;      // m, deepest holding-hand/ring contact in the hold
 };
 
@@ -70,6 +76,12 @@ struct VerdictLimits {
   double maxRingDeviation = 0.01;         // m, ring vs the plan's ring at every sample time
   double maxRingDeviationAngle = 0.1;     // rad
   double maxGripPenetration = 0.0005;     // m, holding hand on the ring (pads 0.04-0.07 mm deep)
+  // s after an imposed slip in which the pads' depth is the slip's, not physics': the slip puts
+  // the tube where it slid to, and flat pads that now span a joint of the capsule chain sit up to
+  // 1.3 mm deep until the fingers yield (below 0.5 mm within 6 ms; docs/physics.md).
+  double imposedRelax = 0.02;
+  double maxSlip = 0.002;                 // m, slip physics causes in a hold (issue 13's target;
+  double maxSlipAngle = 0.02;             // rad  measured at most 0.57 mm / 0.004 rad)
   double maxFinalSpeed = 0.001;           // m/s, the ring at the end (after the settle)
 };
 
@@ -85,8 +97,11 @@ class Measurements {
   void holdStarted(plan::Arm a, int grasp, double tGrasp, double gripSeconds, bool stood, const mjData* d,
                    const ExecScene& scene);
   void holdEnded(plan::Arm a, double t);
-  // A disturbance moved the ring on purpose: the held ring's references start again from here.
-  void rebaseHolds(const mjData* d, const ExecScene& scene);
+  // A disturbance moved the ring on purpose: what it moved in each hold is the hold's imposed
+  // slip, and the held ring's references start again from here.
+  // For `imposedRelax` s after an imposed slip the holding pads' depth is the hold's
+  // imposedGripDepth, not grip penetration.
+  void rebaseHolds(const mjData* d, const ExecScene& scene, double imposedRelax);
   void graspFailed(std::string why) { m_.graspFailures.push_back(std::move(why)); }
   // The ring (world, now) against plan sample `index`.
   void ringAtSample(const sim::Pose& ring, const plan::Sample& s, int index);
@@ -103,6 +118,7 @@ class Measurements {
   std::map<std::pair<int, int>, double> byCategory_;
   std::array<int, 2> openHold_{-1, -1};        // per arm: index into m_.holds, -1 none
   std::array<sim::Pose, 2> holdRef_{};         // per arm: the ring in the tool frame when it stood
+  std::array<double, 2> imposedUntil_{-1, -1}; // per arm: the relax time after an imposed slip ends
   Measured m_;
 };
 

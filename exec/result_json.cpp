@@ -41,6 +41,9 @@ nlohmann::json ExecutionResult::toJson() const {
                   {"t_release", h.tRelease},
                   {"max_slip_m", h.maxSlip},
                   {"max_slip_rad", h.maxSlipAngle},
+                  {"imposed_slip_m", h.imposedSlip},
+                  {"imposed_slip_rad", h.imposedSlipAngle},
+                  {"imposed_grip_depth_m", h.imposedGripDepth},
                   {"grip_depth_m", h.gripDepth}});
     worst = std::max(worst, h.maxSlip);
     worstAngle = std::max(worstAngle, h.maxSlipAngle);
@@ -48,6 +51,7 @@ nlohmann::json ExecutionResult::toJson() const {
   j["holds"] = hj;
   j["max_slip_m"] = worst;
   j["max_slip_rad"] = worstAngle;
+  j["max_slip_allowed"] = {{"m", options.maxSlip}, {"rad", options.maxSlipAngle}};
   j["grip_wait_s"] = gripWait;
   j["grasp_failures"] = graspFailures;
   json byCat = json::object();

@@ -43,9 +43,10 @@ struct RunOutcome {
   json exec;
 };
 
-RunOutcome solveAndExecute(const std::string& problem, const std::string& disturb, const fs::path& out) {
+RunOutcome solveAndExecute(const std::string& problem, const std::string& disturb, const fs::path& out,
+                           const std::string& grasp = "friction") {
   const std::string cmd = std::string(TANGLE_BINARY) + " solve " + src("scenarios/" + problem + ".yaml") +
-                          " --seed 1 --out " + out.string() + " --execute " + disturb + " > " + out.string() +
+                          " --seed 1 --out " + out.string() + " --execute --grasp " + grasp + " " + disturb + " > " + out.string() +
                           ".log 2>&1";
   RunOutcome r;
   const int rc = std::system(cmd.c_str());
@@ -70,21 +71,42 @@ void expectRecovered(const RunOutcome& r, const std::string& what) {
 }
 
 struct Case {
-  std::string problem, disturb;
+  std::string problem, disturb, grasp = "friction";
 };
 
 class RingSlip : public ::testing::TestWithParam<Case> {};
 
+// The slip is imposed on one hold and kept apart from the slip physics causes: the ring turned
+// in the tool frame by what was applied (slip / R about its axis), and held since.
+void expectImposedInOneHold(const RunOutcome& r, const std::string& what) {
+  ASSERT_TRUE(r.exec.is_object()) << what;
+  const double applied = r.exec["disturbances"][0]["applied_m"].get<double>();
+  int imposed = 0;
+  for (const json& h : r.exec["holds"]) {
+    EXPECT_LT(h["max_slip_m"].get<double>(), 0.002) << what << ": " << h.dump();
+    EXPECT_LT(h["max_slip_rad"].get<double>(), 0.02) << what << ": " << h.dump();
+    if (h["imposed_slip_rad"].get<double>() == 0) continue;
+    ++imposed;
+    EXPECT_NEAR(h["imposed_slip_rad"].get<double>(), applied / 0.08, 0.01) << what << ": " << h.dump();
+    EXPECT_LT(h["imposed_slip_m"].get<double>(), 0.002) << what << ": the turn is about the ring's own axis";
+  }
+  EXPECT_EQ(imposed, 1) << what;
+}
+
 }  // namespace
 
-// A 1 cm slip of the ring through the hand mid-run: replanned, still at the goal. (Times and
-// senses where the card does not block the slip: ChangeHole's ring, threaded through a hole at
-// 40 %, cannot turn that way.)
+// A 1 cm slip of the ring through the hand mid-run: the grip stays shut, the ring is off the
+// plan's grasp in the tool frame, replanned, still at the goal. (Times and senses where the card
+// does not block the slip: ChangeHole's ring, threaded through a hole at 40 %, cannot turn that
+// way.) Friction grasps on all four problems; weld grasps (the weld made again where the slip
+// put the ring) on two.
 TEST_P(RingSlip, RecoversAndReachesTheGoal) {
   const Case c = GetParam();
-  const fs::path out = tmpDir(c.problem);
-  const RunOutcome r = solveAndExecute(c.problem, "--disturb " + c.disturb, out);
-  expectRecovered(r, c.problem + " " + c.disturb);
+  const fs::path out = tmpDir(c.problem + "_" + c.grasp);
+  const RunOutcome r = solveAndExecute(c.problem, "--disturb " + c.disturb, out, c.grasp);
+  const std::string what = c.problem + " " + c.grasp + " " + c.disturb;
+  expectRecovered(r, what);
+  expectImposedInOneHold(r, what);
   if (!HasFailure()) {
     fs::remove_all(out);
     fs::remove(out.string() + ".log");
@@ -95,8 +117,10 @@ INSTANTIATE_TEST_SUITE_P(AllProblems, RingSlip,
                          ::testing::Values(Case{"takeout", "frac=0.4,target=ring,slip=0.01"},
                                            Case{"flipreinsert", "frac=0.4,target=ring,slip=0.01"},
                                            Case{"changehole", "frac=0.6,target=ring,slip=-0.01"},
-                                           Case{"centerhook", "frac=0.4,target=ring,slip=0.01"}),
-                         [](const auto& info) { return info.param.problem; });
+                                           Case{"centerhook", "frac=0.4,target=ring,slip=0.01"},
+                                           Case{"takeout", "frac=0.4,target=ring,slip=0.01", "weld"},
+                                           Case{"changehole", "frac=0.6,target=ring,slip=-0.01", "weld"}),
+                         [](const auto& info) { return info.param.problem + "_" + info.param.grasp; });
 
 // The card moves 1 cm mid-run: the world changed (and the goal with it); replanned.
 TEST(CardShift, RecoversAndReachesTheMovedGoal) {
