@@ -372,8 +372,8 @@ TEST(renderCommand, ShortRunGivesFramesAndAVideo) {
                                       " --size 160x120 --fps 10 2>&1",
                                   &rc);
   ASSERT_EQ(rc, 0) << out;
-  // 1.5 s of plan + 0.5 s settle at 10 fps: t = 0, 0.1, ..., 2.0.
-  const int expected = 21;
+  // 1.5 s of plan + 1 s settle (ExecOptions::settleTime) at 10 fps: t = 0, 0.1, ..., 2.5.
+  const int expected = 26;
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(dir / "frames")) pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, expected);
@@ -410,7 +410,7 @@ TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
   const fs::path base = tempDir("threads");
   ASSERT_NO_FATAL_FAILURE(writeScene(base));
   tangle::plan::writePlan((base / "plan.json").string(), shortPlan());
-  const int w = 160, h = 120, expected = 21;
+  const int w = 160, h = 120, expected = 26;  // 1.5 s of plan + 1 s settle at 10 fps
   std::vector<std::vector<std::string>> pngs;  // per thread count, the PNG bytes of each frame
   std::vector<std::vector<Image>> videos;
   for (int threads : {1, 2, 3}) {
@@ -452,11 +452,11 @@ TEST(renderCommand, SameFramesAndVideoWhateverTheRenderThreads) {
   EXPECT_EQ(tangle::render::readPng(one.string()).rgb,
             tangle::render::readPng((base / "t1" / "frames" / "frame_00015.png").string()).rgb);
   const std::string beyond = capture(quote(TANGLE_BINARY) + " render " + quote((base / "t2").string()) +
-                                         " --size 160x120 --fps 10 --frame 21 --out " + quote(one.string()) + " 2>&1",
+                                         " --size 160x120 --fps 10 --frame 26 --out " + quote(one.string()) + " 2>&1",
                                      &rc);
   EXPECT_EQ(rc, 2) << beyond;
   EXPECT_NE(beyond.find("--frame"), std::string::npos) << beyond;
-  EXPECT_NE(beyond.find("21 frames"), std::string::npos) << beyond;
+  EXPECT_NE(beyond.find("26 frames"), std::string::npos) << beyond;
 }
 
 TEST(renderCommand, UnknownCameraAndBadSizeAreInputErrors) {
