@@ -1,5 +1,6 @@
 #include "bench/results.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "plan/json_io.hpp"
@@ -19,6 +20,18 @@ json scenarioToJson(const ScenarioEntry& s) {
 std::vector<std::string> strategiesOf(const Options& o) {
   if (o.strategy == "both") return {"lazy", "eager"};
   return {o.strategy};
+}
+
+std::vector<std::string> graspModesOf(const Options& o) {
+  std::vector<std::string> modes;
+  std::size_t pos = 0;
+  while (pos <= o.grasp.size()) {
+    const std::size_t comma = std::min(o.grasp.find(',', pos), o.grasp.size());
+    const std::string mode = o.grasp.substr(pos, comma - pos);
+    if (!mode.empty() && std::find(modes.begin(), modes.end(), mode) == modes.end()) modes.push_back(mode);
+    pos = comma + 1;
+  }
+  return modes;
 }
 
 json Machine::toJson() const {
@@ -81,6 +94,13 @@ json runToJson(const RunResult& r, const std::string& outDir) {
   if (r.executed)
     j["physics"] = {{"passed", r.physicsPassed}, {"exit_code", r.execExitCode}, {"wall_time", r.execWall},
                     {"reasons", r.physicsReasons}};
+  if (!r.modes.empty()) {
+    json modes = json::array();
+    for (const auto& m : r.modes)
+      modes.push_back({{"grasp", m.mode}, {"passed", m.passed}, {"exit_code", m.exitCode}, {"wall_time", m.wall},
+                       {"reasons", m.reasons}});
+    j["physics_by_grasp"] = modes;
+  }
   return j;
 }
 
@@ -137,6 +157,24 @@ RunResult runFromJson(const json& j, const std::string& outDir, const std::strin
     for (size_t i = 0; i < reasons.size(); ++i)
       r.physicsReasons.push_back(jio::string(reasons[i], where, jio::indexed(p + ".reasons", i)));
   }
+  if (j.contains("physics_by_grasp")) {  // written since --grasp took several modes
+    const std::string p = at + ".physics_by_grasp";
+    const json& modes = j["physics_by_grasp"];
+    if (!modes.is_array()) throw InputError(where, p, "expected an array");
+    for (size_t i = 0; i < modes.size(); ++i) {
+      const std::string q = jio::indexed(p, i);
+      RunResult::ModePhysics m;
+      m.mode = jio::string(get(modes[i], "grasp", q + ".grasp"), where, q + ".grasp");
+      m.passed = jio::boolean(get(modes[i], "passed", q + ".passed"), where, q + ".passed");
+      m.exitCode = static_cast<int>(jio::integer(get(modes[i], "exit_code", q + ".exit_code"), where, q + ".exit_code"));
+      m.wall = jio::number(get(modes[i], "wall_time", q + ".wall_time"), where, q + ".wall_time");
+      const json& reasons = get(modes[i], "reasons", q + ".reasons");
+      if (!reasons.is_array()) throw InputError(where, q + ".reasons", "expected an array");
+      for (size_t k = 0; k < reasons.size(); ++k)
+        m.reasons.push_back(jio::string(reasons[k], where, jio::indexed(q + ".reasons", k)));
+      r.modes.push_back(std::move(m));
+    }
+  }
   return r;
 }
 
@@ -169,6 +207,7 @@ BenchResults readResults(const std::string& path) {
   b.options.timeLimit = limit.is_null() ? -1 : jio::number(limit, path, "options.time_limit");
   b.options.jobs = static_cast<int>(jio::integer(get(o, "jobs", "options.jobs"), path, "options.jobs"));
   b.options.execute = jio::boolean(get(o, "execute", "options.execute"), path, "options.execute");
+  if (o.contains("grasp")) b.options.grasp = jio::string(o["grasp"], path, "options.grasp");
   b.options.baselines = jio::boolean(get(o, "baselines", "options.baselines"), path, "options.baselines");
   b.options.out = b.outDir;
   b.executeAvailable = jio::boolean(get(o, "execute_available", "options.execute_available"), path,

@@ -23,10 +23,12 @@ struct Options {
   double timeLimit = -1;          // <= 0: each scenario's
   int jobs = 1;
   bool execute = false, baselines = false;
-  std::string grasp = "friction";  // with execute: `tangle execute --grasp` (friction or weld)
+  std::string grasp = "friction";  // with execute: `tangle execute --grasp` per mode, comma-separated
+                                   // ("friction", "weld", "friction,weld": a column per mode)
   std::string out;
 };
 std::vector<std::string> strategiesOf(const Options& o);  // "both": lazy, eager
+std::vector<std::string> graspModesOf(const Options& o);  // "friction,weld": friction, weld
 
 struct Machine {
   std::string cpu = "unknown", hostname = "unknown", mujoco, ompl, commit = "unknown", date;
@@ -67,11 +69,20 @@ struct RunResult : RunSpec {
   plan::SolveReport solve;
   // where it ran (results.json; a merge of shards from several nodes keeps each run's own)
   std::string host, cpuModel, commit;
-  // tangle execute
+  // tangle execute, the first grasp mode's (graspModesOf)
   bool executed = false, physicsPassed = false;
   int execExitCode = -1;
   double execWall = 0;
   std::vector<std::string> physicsReasons;
+  // every grasp mode's, in graspModesOf order (the first is the fields above)
+  struct ModePhysics {
+    std::string mode;
+    bool passed = false;
+    int exitCode = -1;
+    double wall = 0;
+    std::vector<std::string> reasons;
+  };
+  std::vector<ModePhysics> modes;
 };
 
 struct BenchResults {

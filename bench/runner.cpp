@@ -89,18 +89,34 @@ void readReport(RunResult& r) {
   r.solve = rep;
 }
 
-void readExecution(RunResult& r) {
-  r.executed = true;
+// DIR/execution.json of grasp mode `mode` (kept as DIR/execution-MODE.json when there are
+// several); the first mode's is also the run's physics verdict.
+void readExecution(RunResult& r, const std::string& mode, int exitCode, double wall, bool several) {
+  RunResult::ModePhysics m;
+  m.mode = mode;
+  m.exitCode = exitCode;
+  m.wall = wall;
+  const fs::path file = fs::path(r.dir) / "execution.json";
   try {
-    const json j = json::parse(readText(fs::path(r.dir) / "execution.json"));
-    r.physicsPassed = j.value("passed", false);
+    const json j = json::parse(readText(file));
+    m.passed = j.value("passed", false);
     if (j.contains("reasons") && j["reasons"].is_array())
       for (const auto& why : j["reasons"])
-        if (why.is_string()) r.physicsReasons.push_back(why.get<std::string>());
+        if (why.is_string()) m.reasons.push_back(why.get<std::string>());
   } catch (const std::exception&) {
-    r.physicsPassed = false;
-    r.physicsReasons.push_back("tangle execute exited " + std::to_string(r.execExitCode) + " without an execution.json");
+    m.passed = false;
+    m.reasons.push_back("tangle execute exited " + std::to_string(exitCode) + " without an execution.json");
   }
+  std::error_code ec;
+  if (several) fs::copy_file(file, fs::path(r.dir) / ("execution-" + mode + ".json"), fs::copy_options::overwrite_existing, ec);
+  if (r.modes.empty()) {
+    r.executed = true;
+    r.physicsPassed = m.passed;
+    r.execExitCode = exitCode;
+    r.execWall = wall;
+    r.physicsReasons = m.reasons;
+  }
+  r.modes.push_back(std::move(m));
 }
 
 class Progress {
@@ -159,6 +175,13 @@ void runEach(std::vector<RunResult>& runs, const Options& o, const std::string& 
     std::size_t run;
     bool executing;
     Clock::time_point start;
+    std::size_t mode = 0;  // executing: index into modes
+  };
+  const std::vector<std::string> modes = graspModesOf(o);
+  auto startExecute = [&](std::size_t i, std::size_t mode) {
+    const RunResult& r = runs[i];
+    return std::make_pair(spawn({tangle, "execute", r.dir, "--grasp", modes[mode]}, r.dir + (mode == 0 ? std::string("/execute.log") : "/execute-" + modes[mode] + ".log")),
+                          Active{i, true, Clock::now(), mode});
   };
   std::map<pid_t, Active> active;
   std::size_t next = 0, finished = 0;
@@ -198,14 +221,16 @@ void runEach(std::vector<RunResult>& runs, const Options& o, const std::string& 
       r.wall = wall;
       r.cpu = e.cpu;
       readReport(r);
-      if (o.execute && canExecute && r.success) {
-        active[spawn({tangle, "execute", r.dir, "--grasp", o.grasp}, r.dir + "/execute.log")] = {a.run, true, Clock::now()};
+      if (o.execute && canExecute && r.success && !modes.empty()) {
+        active.insert(startExecute(a.run, 0));
         continue;
       }
     } else {
-      r.execExitCode = e.signal ? -e.signal : e.code;
-      r.execWall = wall;
-      readExecution(r);
+      readExecution(r, modes[a.mode], e.signal ? -e.signal : e.code, wall, modes.size() > 1);
+      if (a.mode + 1 < modes.size()) {
+        active.insert(startExecute(a.run, a.mode + 1));
+        continue;
+      }
     }
     ++finished;
     progress.done(r);

@@ -78,8 +78,8 @@ Invocation parse(int argc, char** argv) {
   app.add_option("--time-limit", o.timeLimit, "seconds per solve (default: each scenario's)");
   app.add_option("--jobs", o.jobs, "solves run at a time (changes only the timing)");
   app.add_flag("--execute", o.execute, "also run `tangle execute` on every plan (physics verdict)");
-  app.add_option("--grasp", o.grasp, "with --execute: friction or weld grasps in physics (docs/physics.md)")
-      ->check(CLI::IsMember({"friction", "weld"}));
+  app.add_option("--grasp", o.grasp,
+                 "with --execute: friction, weld or friction,weld (a physics column per mode; docs/physics.md)");
   app.add_flag("--baselines", o.baselines, "also run bench_ring (level 1 against OMPL planners from scratch)");
   app.add_option("--shard", shard, "K/N: run only shard K of N of the runs, write a shard folder (see merge)");
   app.add_flag("--slurm", inv.slurm, "run the campaign as a Slurm job array of shards, wait, merge");
@@ -96,6 +96,9 @@ Invocation parse(int argc, char** argv) {
   app.parse(argc, argv);
   if (o.runs < 1) badInput("--runs: must be at least 1, not " + std::to_string(o.runs));
   if (o.jobs < 1) badInput("--jobs: must be at least 1, not " + std::to_string(o.jobs));
+  if (graspModesOf(o).empty()) badInput("--grasp: give friction, weld or friction,weld");
+  for (const std::string& g : graspModesOf(o))
+    if (g != "friction" && g != "weld") badInput("--grasp: unknown grasp mode '" + g + "' (friction, weld)");
   if (o.seed < 1 || o.seed > (~0ull >> 2)) badInput("--seed: must be a positive integer");
   if (app.count("--time-limit") && !(o.timeLimit > 0 && std::isfinite(o.timeLimit)))
     badInput("--time-limit: must be a positive number of seconds, not " + fmt("%g", o.timeLimit));

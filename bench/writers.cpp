@@ -59,10 +59,18 @@ std::string runsTable(const BenchResults& b) {
   std::ostringstream t;
   t << "| problem | strategy | runs | solved | mean (s) | std (s) | median (s) | p95 (s) | ring (s) | grasp search (s) "
        "| arm planning (s) | simplification (s) | grasp switches | arm-planning calls |";
-  if (executed) t << " physics passed |";
+  // One physics column per grasp mode (--grasp friction,weld), named by the mode when several.
+  const std::vector<std::string> modes = graspModesOf(o);
+  const int modeColumns = executed ? static_cast<int>(std::max<std::size_t>(1, modes.size())) : 0;
+  if (executed) {
+    if (modes.size() > 1)
+      for (const std::string& m : modes) t << " physics passed (" << m << ") |";
+    else
+      t << " physics passed |";
+  }
   t << " paper (their hardware, MoveIt!): solved | paper (their hardware, MoveIt!): mean (s) "
        "| paper (their hardware, MoveIt!): std (s) | paper (their hardware, MoveIt!): grasp switches |\n|";
-  const int cols = 14 + (executed ? 1 : 0) + 4;
+  const int cols = 14 + modeColumns + 4;
   for (int i = 0; i < cols; ++i) t << (i < 2 ? "---|" : "--:|");
   t << "\n";
   std::string lastProblem;
@@ -83,11 +91,19 @@ std::string runsTable(const BenchResults& b) {
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; })) << " | "
       << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))) << " | "
       << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))) << " |";
-    if (executed) {
+    for (int k = 0; k < modeColumns; ++k) {
       int passed = 0, tried = 0;
       for (const RunResult* r : g.all) {
-        tried += r->executed;
-        passed += r->executed && r->physicsPassed;
+        if (modes.size() <= 1) {
+          tried += r->executed;
+          passed += r->executed && r->physicsPassed;
+          continue;
+        }
+        for (const auto& m : r->modes)
+          if (m.mode == modes[static_cast<std::size_t>(k)]) {
+            ++tried;
+            passed += m.passed;
+          }
       }
       t << " " << passed << "/" << g.all.size() << (tried < static_cast<int>(g.all.size()) ? " (" + std::to_string(tried) + " executed)" : "")
         << " |";
@@ -131,13 +147,20 @@ std::string runsTable(const BenchResults& b) {
       << secs(o.timeLimit > 0 ? o.timeLimit : slowest->scenarioTimeLimit) << " s.\n";
   if (executed) {
     bool any = false;
-    for (const RunResult& r : runs)
-      if (r.executed && !r.physicsPassed) {
+    for (const RunResult& r : runs) {
+      const auto failed = [&](const std::string& mode, const std::vector<std::string>& reasons) {
         if (!any) t << "\nPhysics failures (`tangle execute`):\n";
         any = true;
-        t << "- " << r.problemName << " " << r.strategy << " seed " << r.seed << ": "
-          << (r.physicsReasons.empty() ? std::string("failed") : oneLine(r.physicsReasons.front())) << "\n";
+        t << "- " << r.problemName << " " << r.strategy << " seed " << r.seed << (mode.empty() ? "" : " (" + mode + ")")
+          << ": " << (reasons.empty() ? std::string("failed") : oneLine(reasons.front())) << "\n";
+      };
+      if (modes.size() > 1) {
+        for (const auto& m : r.modes)
+          if (!m.passed) failed(m.mode, m.reasons);
+      } else if (r.executed && !r.physicsPassed) {
+        failed("", r.physicsReasons);
       }
+    }
   }
   t << "\n" << b.machine.line() << "\n";
   return t.str();
@@ -186,6 +209,7 @@ json resultsJson(const BenchResults& b) {
                     {"time_limit", o.timeLimit > 0 ? json(o.timeLimit) : json(nullptr)},
                     {"jobs", o.jobs},
                     {"execute", o.execute},
+                    {"grasp", o.grasp},
                     {"execute_available", b.executeAvailable},
                     {"baselines", o.baselines}}},
                   {"bench_seconds", b.benchSeconds}};

@@ -119,6 +119,38 @@ TEST(BenchWriters, ResultsReadBackGiveTheSameOutputs) {
   fs::remove_all(dir);
 }
 
+// --grasp friction,weld: a physics column per grasp mode, each counted from its own verdicts, and
+// the modes survive results.json.
+TEST(BenchWriters, AColumnPerGraspMode) {
+  const fs::path dir = fs::temp_directory_path() / ("tangle_bench_modes_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  BenchResults b = made(dir.string());
+  b.options.grasp = "friction,weld";
+  EXPECT_EQ(graspModesOf(b.options), (std::vector<std::string>{"friction", "weld"}));
+  for (RunResult& r : b.runs) {
+    if (!r.executed) continue;
+    r.modes.push_back({"friction", r.physicsPassed, r.execExitCode, r.execWall, r.physicsReasons});
+    // weld fails TakeOut seed 3 only
+    const bool weldPassed = !(r.problem == "takeout" && r.seed == 3);
+    r.modes.push_back({"weld", weldPassed, weldPassed ? 0 : 1, 2.0,
+                       weldPassed ? std::vector<std::string>{} : std::vector<std::string>{"grasp without contact: right gripper"}});
+  }
+  writeFile(dir / "results.json", resultsJson(b).dump(1) + "\n");
+  const BenchResults back = readResults((dir / "results.json").string());
+  EXPECT_EQ(back.options.grasp, "friction,weld");
+  EXPECT_EQ(markdownTable(back), markdownTable(b));
+  EXPECT_EQ(resultsJson(back), resultsJson(b));
+  const std::string table = markdownTable(b);
+  EXPECT_NE(table.find("| physics passed (friction) | physics passed (weld) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| 2/3 | 2/3 |"), std::string::npos) << table;  // TakeOut: friction fails seed 2, weld seed 3
+  EXPECT_NE(table.find("| 1/3 (2 executed) | 2/3 (2 executed) |"), std::string::npos) << table;  // ChangeHole
+  EXPECT_NE(table.find("- TakeOut lazy seed 3 (weld): grasp without contact"), std::string::npos) << table;
+  b.options.grasp = "weld,,weld";
+  EXPECT_EQ(graspModesOf(b.options), (std::vector<std::string>{"weld"}));
+  fs::remove_all(dir);
+}
+
 TEST(BenchWriters, StatisticsOfAGroup) {
   const Stats s = stats({3.0, 1.0, 2.0, 4.0});
   EXPECT_EQ(s.n, 4);
