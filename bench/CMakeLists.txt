@@ -38,6 +38,13 @@ tangle_target_defaults(bench_replan)
 target_include_directories(bench_replan SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_link_libraries(bench_replan PRIVATE tangle_manipulation tangle_exec CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# bench_grasp_physics: the finger-pad/tube contact model, friction grasps and supports measured on
+# the real scene (docs/physics.md).
+add_executable(bench_grasp_physics bench_grasp_physics.cpp)
+tangle_target_defaults(bench_grasp_physics)
+target_include_directories(bench_grasp_physics SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(bench_grasp_physics PRIVATE tangle_planner tangle_exec CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 # bench/slurm: job arrays for tangle-bench on Slurm (shards, sbatch script, submit, wait,
 # resubmit; docs/cluster.md). Knows nothing of the benchmark's results.
 add_library(tangle_bench_slurm STATIC slurm.cpp)

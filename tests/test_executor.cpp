@@ -322,6 +322,12 @@ void printResult(const ExecutionResult& r) {
     std::printf("  tracking %-14s max %.5f rad (%s at %.2f s), rms %.5f rad\n", g.group.c_str(), g.maxError,
                 g.worstJoint.c_str(), g.worstTime, g.rmsError);
   for (const auto& [k, v] : r.penetrationByCategory) std::printf("  penetration %s %.3f mm\n", k.c_str(), v * 1e3);
+  std::printf("  grasp %s, grip penetration %.3f mm at %.3f s (%s), final speed %.3f mm/s\n", r.graspMode.c_str(),
+              r.gripPenetration * 1e3, r.gripPenetrationTime, r.gripPenetrationPair.c_str(), r.finalSpeed * 1e3);
+  for (const auto& h : r.holds)
+    std::printf("  hold %s grasp %d at %.3f s (waited %.3f s, stood %d) until %.3f s: slip %.3f mm / %.5f rad, grip %.3f mm\n",
+                h.arm.c_str(), h.grasp, h.tGrasp, h.gripSeconds, h.gripStood, h.tRelease, h.maxSlip * 1e3,
+                h.maxSlipAngle, h.gripDepth * 1e3);
   for (const std::string& s : r.reasons) std::printf("  reason: %s\n", s.c_str());
 }
 
@@ -507,7 +513,14 @@ TEST(executor, GraspLiftAndReturnPasses) {
   ASSERT_EQ(r.tracking.size(), 4u);
   EXPECT_LT(r.tracking[0].maxError, 0.02);  // right arm
   EXPECT_LT(r.tracking[1].maxError, 0.02);  // left arm (still)
-  EXPECT_NEAR(r.simTime, p.duration() + 0.5, 0.01);
+  // The plan, the wait for the grip (the plan clock stood), the settle.
+  EXPECT_EQ(r.graspMode, "friction");
+  ASSERT_EQ(r.holds.size(), 1u);
+  EXPECT_GT(r.gripWait, 0.1);
+  EXPECT_LT(r.gripWait, 0.2);
+  EXPECT_NEAR(r.simTime, p.duration() + r.gripWait + ExecOptions{}.settleTime, 0.01);
+  EXPECT_LT(r.holds[0].maxSlip, 0.001);
+  EXPECT_LT(r.finalSpeed, 0.001);
   // The ring really moved with the hand: the plan's ring path reaches 2.2 cm from the start.
   double far = 0;
   for (const auto& s : p.samples) far = std::max(far, (s.ring.p - p.startRing.p).norm());
@@ -518,7 +531,7 @@ TEST(executor, GraspLiftAndReturnPasses) {
 }
 
 TEST(executor, FramesArriveAtTheRequestedRateWithOverlayInfo) {
-  // The first 1.5 s of the plan (the approach) at 10 fps: frames at t = 0, 0.1, ... 2.0 (+0.5 settle).
+  // The first 1.5 s of the plan (the approach) at 10 fps: frames at t = 0, 0.1, ... 2.5 (+1 s settle).
   Plan p = cachedPlan();
   while (p.samples.back().t > 1.5) p.samples.pop_back();
   p.events.clear();
@@ -534,7 +547,7 @@ TEST(executor, FramesArriveAtTheRequestedRateWithOverlayInfo) {
   int disturbed = 0;
   o.disturbance = [&](const mjModel*, mjData*, double) { ++disturbed; };
   const ExecutionResult r = execute(p, kScene, o, &sink);
-  const int expected = static_cast<int>(std::floor((p.duration() + 0.5) * 10 + 1e-9)) + 1;
+  const int expected = static_cast<int>(std::floor((p.duration() + o.settleTime) * 10 + 1e-9)) + 1;
   ASSERT_EQ(static_cast<int>(sink.got.size()), expected);
   EXPECT_EQ(r.frames, expected);
   EXPECT_EQ(sink.finished, 1);
@@ -574,6 +587,63 @@ TEST(executor, TeleportedRingSampleFailsTheVerdict) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "samples[" + std::to_string(k) + "].ring") << e.what();
   }
+}
+
+// Fingers opened mid-hold (the gripper commanded open 1 s into the hold, the plan going on):
+// nothing else holds the ring, so it falls out of the hand and the verdict fails.
+TEST(executor, FingersOpenedMidHoldDropTheRing) {
+  const Plan& p = cachedPlan();
+  ASSERT_FALSE(p.events.empty());
+  ModelPtr probe = loadModel(kScene);
+  const int gripper = mj_name2id(probe.get(), mjOBJ_ACTUATOR, "r_gripper");
+  ASSERT_GE(gripper, 0);
+  const double openAt = p.events[0].t + 1.0;
+  ExecOptions o;
+  ASSERT_EQ(o.grasp, GraspMode::Friction);
+  o.disturbance = [&](const mjModel*, mjData* d, double t) {
+    if (t >= openAt) d->ctrl[gripper] = 0.45;  // wide open
+  };
+  const ExecutionResult r = execute(p, kScene, o);
+  printResult(r);
+  EXPECT_FALSE(r.passed);
+  // The plan lifts the ring by only 1 cm: it falls from the hand onto the card's rim and below.
+  EXPECT_GT(r.ringDeviation, 0.02);
+  EXPECT_GT(r.finalPositionError, 0.02);
+  ASSERT_EQ(r.holds.size(), 1u);
+  EXPECT_GT(r.holds[0].maxSlip, 0.02) << "the ring left the hand";
+}
+
+// A weld is made only where both pads touch the tube. The plan as it is passes in weld mode; the
+// same plan with the ring (and the plan's ring) 3 cm further along the approach, past the
+// fingertips, asks for a weld with the pads 3 cm off the tube: no weld, "grasp without contact".
+TEST(executor, WeldNeedsBothPadsOnTheTube) {
+  ExecOptions o;
+  o.grasp = GraspMode::Weld;
+  const ExecutionResult good = execute(cachedPlan(), kScene, o);
+  printResult(good);
+  EXPECT_TRUE(good.passed);
+  EXPECT_EQ(good.graspMode, "weld");
+  ASSERT_EQ(good.holds.size(), 1u);
+  EXPECT_TRUE(good.holds[0].gripStood);
+  EXPECT_EQ(good.gripWait, 0.0);
+
+  Plan p = cachedPlan();
+  // The grasp's approach: from the grasp point 45 deg above the ring's near side to its centre.
+  const double phi = 0.785;
+  const Eigen::Vector3d off = 0.03 * Eigen::Vector3d(std::cos(phi), 0, -std::sin(phi));
+  for (Sample& s : p.samples) s.ring.p += off;
+  p.startRing.p += off;
+  p.goalRing.p += off;
+  const ExecutionResult bad = execute(p, kScene, o);
+  printResult(bad);
+  EXPECT_FALSE(bad.passed);
+  ASSERT_FALSE(bad.reasons.empty());
+  EXPECT_NE(bad.reasons[0].find("grasp without contact"), std::string::npos) << bad.reasons[0];
+  ASSERT_EQ(bad.holds.size(), 1u);
+  EXPECT_FALSE(bad.holds[0].gripStood);
+  const json j = bad.toJson();
+  EXPECT_EQ(j["grasp_mode"], "weld");
+  EXPECT_EQ(j["grasp_failures"].size(), 1u);
 }
 
 TEST(executeCommand, PassingAndFailingRuns) {
