@@ -119,7 +119,7 @@ TEST(RandomInstances, TwoLevelSolvesPassTheValidator) {
 
 // Same seed, same files; and an instance given too little time for a solution ends with exit 1
 // within the limit + 10 %, naming the phase. "Too little" is measured on this machine: the
-// instance's own set-up plus a third of the planning an unlimited solve of it needed.
+// instance's own set-up plus a sixth of the planning an unlimited solve of it needed.
 TEST(RandomInstances, SameSeedSameFilesAndNoSolutionInTimeStopsInTime) {
   const fs::path a = freshDir("a"), b = freshDir("b");
   ASSERT_EQ(run(instancesCommand(a, 2, 3)), 0) << slurp(a / "instances.log");
@@ -141,7 +141,7 @@ TEST(RandomInstances, SameSeedSameFilesAndNoSolutionInTimeStopsInTime) {
   ASSERT_TRUE(fs::exists(a / "full" / "report.json")) << slurp(a / "full.log");
   const auto whole = nlohmann::json::parse(std::ifstream(a / "full" / "report.json"));
   const double setup0 = whole["time"]["setup"].get<double>(), total0 = whole["time"]["total"].get<double>();
-  const double limit = setup0 + (total0 - setup0) / 3;
+  const double limit = setup0 + (total0 - setup0) / 6;
 
   const auto t0 = std::chrono::steady_clock::now();
   const int code = solveWithin("short", "--time-limit " + std::to_string(limit));

@@ -101,12 +101,13 @@ TEST(Solve, ReportSaysWhichPhaseFailed) {
 
 TEST(Solve, TimeLimitStopsLevelTwo) {
   // The limit is cut from this machine's own solve, so a faster machine cannot finish inside it:
-  // the model set-up (which cannot be interrupted) plus a third of the planning that follows.
+  // the model set-up (which cannot be interrupted) plus a sixth of the planning that follows (a
+  // margin for the load changing between the two runs).
   const fs::path full = tmpDir("limit_full");
   ASSERT_EQ(solve("centerhook", 1, full), 0) << full;
   const nlohmann::json whole = nlohmann::json::parse(std::ifstream(full / "report.json"));
   const double setup0 = whole["time"]["setup"].get<double>(), total0 = whole["time"]["total"].get<double>();
-  const double limit = setup0 + (total0 - setup0) / 3;
+  const double limit = setup0 + (total0 - setup0) / 6;
   fs::remove_all(full);
 
   const fs::path out = tmpDir("limit");
