@@ -10,6 +10,7 @@ bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim:
   mju_copy(d->qpos, state.data(), m->nq);
   IkOptions o;
   o.maxIterations = 200;
+  o = withGripPolish(o);
   if (!solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o).converged) return false;
   for (int adr : w.robot().arm(arm).qposAdr) state[adr] = d->qpos[adr];
   return true;
@@ -29,6 +30,7 @@ FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp&
   r.q.push_back(w.robot().getArm(state, holder));
   IkOptions o;
   o.maxIterations = 20;
+  o = withGripPolish(o);
   for (int i = from + 1; i <= to; ++i) {
     mju_copy(d->qpos, state.data(), m->nq);
     const IkResult ik = solveIk(d, arm, path[i] * g.ringToTool, o);

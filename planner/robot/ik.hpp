@@ -13,7 +13,23 @@ struct IkOptions {
   double positionTolerance = 5e-4;  // the convergence bound: 0.5 mm ...
   double rotationTolerance = 5e-3;  // ... and 0.005 rad
   double maxStep = 0.2;          // largest joint change per iteration (rad)
+  // Once within the tolerances, go on (up to polishIterations more) toward these tighter ones.
+  // Convergence is still judged by the tolerances above; the polish keeps a held ring where its
+  // grasp put it in the tool: errors just under the tolerance, on opposite sides at two samples
+  // of one hold, add up to twice the tolerance of drift in the hand. 0: no polish.
+  double polishPositionTolerance = 0;
+  double polishRotationTolerance = 0;
+  int polishIterations = 0;
 };
+
+// The polish level 2 uses wherever the arm holds (or is about to hold) the ring: 20 um / 2e-4 rad,
+// ~1/25 of the tolerance (the ring then moves < 0.05 mm in the hand over a hold).
+inline IkOptions withGripPolish(IkOptions o) {
+  o.polishPositionTolerance = 2e-5;
+  o.polishRotationTolerance = 2e-4;
+  o.polishIterations = 10;
+  return o;
+}
 
 struct IkResult {
   bool converged = false;
