@@ -33,39 +33,56 @@ using FP = plan::FailedPhase;
 // plan to the pre-grasp, approach along the tool axis, close. The ring is held by `holder`.
 bool Search::approach(Track& t, Arm s, const Grasp& g, const std::vector<double>& from,
                       const std::vector<double>& graspState, Holder holder) {
-  const std::vector<ArmQ> line = approachLine(s, graspState);
-  if (line.empty()) return fail(kNoApproachLine, FP::Handoff);
+  const GripLine line = approachLine(s, g, graspState);
+  if (line.line.empty()) return fail(kNoApproachLine, FP::Handoff);
   return approachAlong(t, s, g, from, line, holder);
 }
 
-// The approach line is a back-off line from the grasp (fingers open), reversed: it ends exactly there.
-std::vector<ArmQ> Search::approachLine(Arm s, const std::vector<double>& graspState) {
-  std::vector<double> open = graspState;
-  w_.robot().setFingers(open, s, Robot::kFingerOpen);
-  std::vector<ArmQ> line = backOff(s, open, d_.get());
-  std::reverse(line.begin(), line.end());
+Search::GripLine Search::looseGrip(Arm s, const std::vector<double>& state, double closed) {
+  // The widest clear opening on the finger samples' grid, then down from there until one has a
+  // back-off line (a narrower opening may clear the card but not the tube).
+  const int n = fingerSteps(closed, Robot::kFingerOpen);
+  auto at = [&](int j) { return j == n ? Robot::kFingerOpen : closed + (Robot::kFingerOpen - closed) * j / n; };
+  int widest = 0;
+  std::vector<double> q = state;
+  for (int k = 1; k <= 2 * n; ++k) {
+    w_.robot().setFingers(q, s, closed + (Robot::kFingerOpen - closed) * k / (2 * n));
+    if (!w_.checkFingers(q, s).valid) break;
+    if (k % 2 == 0) widest = k / 2;
+  }
+  for (int j = widest, tries = 0; j >= 1 && tries < kLooseGripTries; --j, ++tries) {
+    if (!fingersClear(state, s, closed, at(j))) continue;
+    std::vector<double> open = state;
+    w_.robot().setFingers(open, s, at(j));
+    std::vector<ArmQ> line = backOff(s, open, d_.get());
+    if (!line.empty()) return {at(j), std::move(line)};
+  }
+  return {};
+}
+
+// The approach line is a back-off line from the grasp (fingers opened), reversed: it ends exactly there.
+Search::GripLine Search::approachLine(Arm s, const Grasp& g, const std::vector<double>& graspState) {
+  GripLine line = looseGrip(s, graspState, g.closedFinger);
+  std::reverse(line.line.begin(), line.line.end());
   return line;
 }
 
-bool Search::approachAlong(Track& t, Arm s, const Grasp& g, const std::vector<double>& from,
-                           const std::vector<ArmQ>& line, Holder holder) {
-  // A free hand is open, except after a replan that caught it half open (mid-release, maybe
-  // close to the card): then it moves as it is and opens at the pre-grasp, clear of the card.
+bool Search::approachAlong(Track& t, Arm s, const Grasp& g, const std::vector<double>& from, const GripLine& line,
+                           Holder holder) {
+  // The hand moves with its fingers as they are (open, or as a partial release or a replan left
+  // them) and sets them to the line's opening at the pre-grasp, clear of the card.
   const double f0 = w_.robot().fingers(from, s);
-  const bool openAtStart = std::abs(f0 - Robot::kFingerOpen) < 1e-6;
   std::vector<double> moving = from;
-  if (openAtStart) w_.robot().setFingers(moving, s, Robot::kFingerOpen);
   ++st_.armPlanningCalls;
   const std::uint64_t seed = nextArmSeed();
-  const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.front(), ptc_, seed);
+  const ArmPlan p = planArmMotion(w_, s, moving, w_.robot().getArm(moving, s), line.line.front(), ptc_, seed);
   st_.time.armPlanning += p.planSeconds;
   if (!p.ok) return fail("arm planning to the pre-grasp failed: " + p.why, FP::Handoff);
-  if (openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, Phase::Approach);
   t.motions.push_back({t.frames.size(), p.path.size(), s, p.waypoints, moving, holder, Phase::Approach, seed});
   for (const ArmQ& q : p.path) push(t, moving, s, q, holder, Phase::Approach);
-  if (!openAtStart) fingers(t, moving, s, f0, Robot::kFingerOpen, holder, Phase::Approach);
-  for (const ArmQ& q : line) push(t, moving, s, q, holder, Phase::Approach);
-  fingers(t, moving, s, Robot::kFingerOpen, g.closedFinger, holder, Phase::Grasp);
+  if (std::abs(f0 - line.opening) > 1e-9) fingers(t, moving, s, f0, line.opening, holder, Phase::Approach);
+  for (const ArmQ& q : line.line) push(t, moving, s, q, holder, Phase::Approach);
+  fingers(t, moving, s, line.opening, g.closedFinger, holder, Phase::Grasp);
   t.frames.back().holder = plan::withArm(holder, s, true);  // closed: s holds from here
   t.marks.push_back({t.frames.size() - 1, plan::EventType::Grasp, s, g.id});
   return true;
@@ -76,12 +93,14 @@ bool Search::approachAlong(Track& t, Arm s, const Grasp& g, const std::vector<do
 // fails); then the two free motions are planned at once, the holder's retreat on a second
 // thread: it starts where both grasp and the holder's fingers are open, known in advance.
 bool Search::handoff(Track& t, Arm holder, const Candidate& c, const std::vector<double>& atK) {
-  const std::vector<ArmQ> line = approachLine(c.arm, c.state);
-  if (line.empty()) return fail(kNoApproachLine, FP::Handoff);
+  const GripLine line = approachLine(c.arm, *c.grasp, c.state);
+  if (line.line.empty()) return fail(kNoApproachLine, FP::Handoff);
+  const double held = w_.robot().fingers(c.state, holder);
+  const GripLine release = looseGrip(holder, c.state, held);
+  if (release.line.empty()) return fail(kNoBackOffLine, FP::Retreat);
   std::vector<double> released = c.state;
-  w_.robot().setFingers(released, holder, Robot::kFingerOpen);
-  const std::vector<ArmQ> back = backOff(holder, released, d_.get());
-  if (back.empty()) return fail(kNoBackOffLine, FP::Retreat);
+  w_.robot().setFingers(released, holder, release.opening);
+  const std::vector<ArmQ>& back = release.line;
   const std::uint64_t retreatSeed = nextArmSeed();
   ArmPlan away;
   if (workers() > 1) {
@@ -107,7 +126,7 @@ bool Search::handoff(Track& t, Arm holder, const Candidate& c, const std::vector
   // The old holder opens, backs off along its tool axis and goes to its rest pose.
   t.marks.push_back({t.frames.size(), plan::EventType::Release, holder, -1});  // the first opening frame
   std::vector<double> both = t.frames.back().state;
-  fingers(t, both, holder, w_.robot().fingers(both, holder), Robot::kFingerOpen, plan::holderOf(c.arm), Phase::Release);
+  fingers(t, both, holder, held, release.opening, plan::holderOf(c.arm), Phase::Release);
   return appendRetreat(t, holder, released, plan::holderOf(c.arm), back, away, retreatSeed);
 }
 
@@ -151,9 +170,15 @@ bool Search::retreat(Track& t, Arm s, const std::vector<double>& state, Holder h
 
 bool Search::finalRelease(Track& t, Arm s, const Grasp& g) {
   std::vector<double> state = t.frames.back().state;
+  const GripLine release = looseGrip(s, state, g.closedFinger);
+  if (release.line.empty()) return fail(kNoBackOffLine, FP::FinalRelease);
   t.marks.push_back({t.frames.size(), plan::EventType::Release, s, g.id});  // the first opening frame
-  fingers(t, state, s, g.closedFinger, Robot::kFingerOpen, Holder::None, Phase::Release);
-  if (!retreat(t, s, t.frames.back().state, Holder::None)) {
+  fingers(t, state, s, g.closedFinger, release.opening, Holder::None, Phase::Release);
+  const std::uint64_t seed = nextArmSeed();
+  ++st_.armPlanningCalls;
+  const ArmPlan p = planRetreat(s, state, release.line, ptc_, seed);
+  st_.time.armPlanning += p.planSeconds;
+  if (!appendRetreat(t, s, state, Holder::None, release.line, p, seed)) {
     lastPhase_ = FP::FinalRelease;
     return false;
   }
@@ -166,6 +191,20 @@ void Search::appendFollow(Track& t, Arm arm, int i, const FollowResult& f, std::
     w_.setRing(state, path_[static_cast<size_t>(k)]);
     t.frames.push_back({state, plan::holderOf(arm), Phase::Ring});
   }
+}
+
+bool Search::fingersClear(const std::vector<double>& state, Arm s, double from, double to) const {
+  std::vector<double> q = state;
+  const int n = 2 * fingerSteps(from, to);  // the samples fingers() makes and their midpoints
+  for (int k = 0; k <= n; ++k) {
+    w_.robot().setFingers(q, s, k == n ? to : from + (to - from) * k / n);
+    if (const auto c = w_.checkFingers(q, s); !c.valid) {
+      if (searchDebug())
+        std::fprintf(stderr, "    fingers %.3f -> %.3f at %d/%d: %s\n", from, to, k, n, w_.describeTransit(c).c_str());
+      return false;
+    }
+  }
+  return true;
 }
 
 void Search::fingers(Track& t, std::vector<double>& state, Arm s, double from, double to, Holder holder,

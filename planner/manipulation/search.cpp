@@ -154,8 +154,9 @@ std::optional<Track> Search::continueFrom(int i, Arm arm, const Grasp& g, const 
   if (follow.last == end) {
     Track t;
     appendFollow(t, arm, i, follow, state);
-    if (!finalRelease(t, arm, g)) return std::nullopt;
-    return t;
+    if (finalRelease(t, arm, g)) return t;
+    // This grasp cannot let go of the ring at the goal (no back-off line, or the fingers would
+    // open into the scene): the other arm takes it over on the way, as at any dead end.
   }
   // Hand-off points: the end of this hold, then earlier ones.
   const int stride = std::max(kSwitchBackoff, (follow.last - i) / kSwitchTries);

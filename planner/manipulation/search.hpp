@@ -72,8 +72,18 @@ class Search {
   // moves.cpp: the moves a track is made of.
   bool approach(Track& t, Arm s, const Grasp& g, const std::vector<double>& from, const std::vector<double>& graspState,
                 plan::Holder holder);
-  std::vector<ArmQ> approachLine(Arm s, const std::vector<double>& graspState);
-  bool approachAlong(Track& t, Arm s, const Grasp& g, const std::vector<double>& from, const std::vector<ArmQ>& line,
+  // A grasp let go of (or taken): how far the fingers open, and the straight tool line off the
+  // grasp with them that open (from the grasp; an approach runs it backwards).
+  struct GripLine {
+    double opening = 0;
+    std::vector<ArmQ> line;  // empty: none
+  };
+  // The widest opening of arm s's fingers from `closed` (in `state`, at the grasp) whose sweep is
+  // clear (fingersClear), with a back-off line: fully open where there is room, less next to the
+  // card, where opening fully swings the finger tips into it.
+  GripLine looseGrip(Arm s, const std::vector<double>& state, double closed);
+  GripLine approachLine(Arm s, const Grasp& g, const std::vector<double>& graspState);
+  bool approachAlong(Track& t, Arm s, const Grasp& g, const std::vector<double>& from, const GripLine& line,
                      plan::Holder holder);
   bool handoff(Track& t, Arm holder, const Candidate& c, const std::vector<double>& atK);
   std::vector<ArmQ> backOff(Arm s, const std::vector<double>& state, mjData* d) const;
@@ -84,6 +94,9 @@ class Search {
   bool retreat(Track& t, Arm s, const std::vector<double>& state, plan::Holder holder);
   bool finalRelease(Track& t, Arm s, const Grasp& g);
   void appendFollow(Track& t, Arm arm, int i, const FollowResult& f, std::vector<double> state) const;
+  // Are the finger states fingers() would step through (both ends and the midpoints included)
+  // clear (ManipWorld::checkFingers) of everything but the ring? Fingers open and close next to the card.
+  bool fingersClear(const std::vector<double>& state, Arm s, double from, double to) const;
   void fingers(Track& t, std::vector<double>& state, Arm s, double from, double to, plan::Holder holder,
                plan::Phase phase) const;
   void push(Track& t, std::vector<double>& state, Arm s, const ArmQ& q, plan::Holder holder, plan::Phase phase) const;

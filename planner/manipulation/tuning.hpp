@@ -11,6 +11,7 @@ inline constexpr double kLineMaxDistance = 0.12;   // ... and on until clear for
 inline const Eigen::Vector3d kLineDirections[] = {
     {-1, 0, 0}, {-0.7071, 0, 0.7071}, {-0.7071, 0, -0.7071}, {0, 0, 1}, {0, 0, -1}};
 inline constexpr double kFingerStep = 0.02;        // finger joint change per sample (rad)
+inline constexpr int kLooseGripTries = 3;         // finger openings tried for a back-off line, widest clear first
 inline constexpr int kSwitchBackoff = 20;          // least path steps between hand-off points tried
 inline constexpr int kSwitchTries = 6;             // hand-off points tried (spread over the hold) before a dead end
 inline constexpr int kMinProgress = 15;            // a new grasp must carry the ring at least this far

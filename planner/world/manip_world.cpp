@@ -32,6 +32,7 @@ ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* 
   checkModel->njmax = kCheckerNjmax;
   follow_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{0.0, kFollowClearance});
   transit_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{0.0, kTransitClearance});
+  contact_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{kFingerContactTolerance, 0.0});
   const std::vector<int> ring{puzzle_.ringBody};
   for (int h = 0; h < 4; ++h) {
     sim::ContactAllowance a(model_.get());
@@ -60,6 +61,10 @@ sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::o
 
 sim::CheckResult ManipWorld::checkTransit(const std::vector<double>& qpos, Arm moving, bool touchRing, bool fine) const {
   return (fine ? follow_ : transit_)->check(qpos, &transitAllow_[2 * plan::index(moving) + (touchRing ? 1 : 0)]);
+}
+
+sim::CheckResult ManipWorld::checkFingers(const std::vector<double>& qpos, Arm moving) const {
+  return contact_->check(qpos, &transitAllow_[2 * plan::index(moving) + 1]);
 }
 
 }  // namespace tangle::planner

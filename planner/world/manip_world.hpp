@@ -20,6 +20,9 @@ namespace tangle::planner {
 // 2.5 mm between two checks, so the motion between them cannot touch.
 inline constexpr double kFollowClearance = 0.0005;
 inline constexpr double kTransitClearance = 0.003;
+// Fingers opening or closing at a grasp may graze what is next to the tube (the card they hold
+// the ring against) by this much, no deeper: half the 0.5 mm a plan replay tolerates.
+inline constexpr double kFingerContactTolerance = 0.00025;
 // Constraint rows of the checkers' models: none are made (no mj_makeConstraint), and njmax sizes
 // several arrays of every mjData, efc_AR quadratically.
 inline constexpr int kCheckerNjmax = 1;
@@ -50,6 +53,11 @@ class ManipWorld {
   // the gripper must come close to the card and the ring.
   sim::CheckResult checkTransit(const std::vector<double>& qpos, Arm moving, bool touchRing = false,
                                 bool fine = false) const;
+  // Fingers of `moving` opening or closing at a grasp (its gripper may touch the ring): contact
+  // up to kFingerContactTolerance deep, checked at the plan's finger samples and the midpoints
+  // between them (the states a replay checks). Not the follow clearance: a hold keeps its
+  // fingertips 0.5 mm off the card, and opening them swings the tips toward it.
+  sim::CheckResult checkFingers(const std::vector<double>& qpos, Arm moving) const;
   std::string describeFollow(const sim::CheckResult& r) const { return follow_->describe(r); }
   std::string describeTransit(const sim::CheckResult& r) const { return transit_->describe(r); }
 
@@ -62,7 +70,7 @@ class ManipWorld {
   std::vector<Grasp> grasps_;
   sim::Pose card_;
   std::vector<double> home_;
-  std::unique_ptr<sim::CollisionChecker> follow_, transit_;
+  std::unique_ptr<sim::CollisionChecker> follow_, transit_, contact_;
   // [holder: 0 right, 1 left, 2 both, 3 none]
   std::vector<sim::ContactAllowance> followAllow_;
   // [moving side][touch ring]
