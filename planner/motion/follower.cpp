@@ -11,7 +11,8 @@ bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim:
   IkOptions o;
   o.maxIterations = 200;
   o = withGripPolish(o);
-  if (!solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o).converged) return false;
+  const IkResult ik = solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o);
+  if (!ik.converged || ik.positionError > kHoldPositionError || ik.rotationError > kHoldRotationError) return false;
   for (int adr : w.robot().arm(arm).qposAdr) state[adr] = d->qpos[adr];
   return true;
 }
@@ -36,6 +37,10 @@ FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp&
     const IkResult ik = solveIk(d, arm, path[i] * g.ringToTool, o);
     if (!ik.converged) {
       r.stop = "IK did not converge";
+      return r;
+    }
+    if (ik.positionError > kHoldPositionError || ik.rotationError > kHoldRotationError) {
+      r.stop = "IK cannot keep the grasp to 0.1 mm / 0.001 rad";
       return r;
     }
     ArmQ q{};

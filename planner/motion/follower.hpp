@@ -13,6 +13,11 @@ namespace tangle::planner {
 
 // A per-step joint change above this is a "jump": the plan's own bound between samples.
 inline constexpr double kMaxFollowJointStep = plan::kMaxJointStep;
+// A held ring must stay this close to its grasp pose in the tool (the polished IK's error, see
+// withGripPolish): where the arm cannot (a joint at its limit, near a singularity) the hold ends,
+// rather than let the ring move up to the IK tolerance in the hand at that sample.
+inline constexpr double kHoldPositionError = 1e-4;
+inline constexpr double kHoldRotationError = 1e-3;
 
 struct FollowResult {
   int last = -1;            // last path index held (>= from when the start itself is valid)
