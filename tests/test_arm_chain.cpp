@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -94,6 +95,53 @@ TEST_F(ArmChainTest, IkReachesPosesMujocoConfirms) {
   }
   // Far targets from one seed do not all converge (local method, joint limits); most must.
   EXPECT_GT(converged, tried / 2) << converged << " of " << tried;
+}
+
+// The grip polish (planner::withGripPolish): the same targets converge with and without it
+// (convergence is judged by the IK tolerance alone), and with it the tool ends within the polish
+// tolerance, in MuJoCo's terms, where without it it stops anywhere inside the 0.5 mm / 0.005 rad
+// (the drift of a held ring between two samples of one hold). Seeds: the target's own
+// configuration moved by up to 0.05 rad per joint, as a follow step's previous solution is.
+TEST_F(ArmChainTest, GripPolishTightensConvergedSolutions) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  int both = 0, polished = 0, looseAboveBound = 0;
+  for (int i = 0; i < 100; ++i) {
+    randomQpos(rng);
+    mj_kinematics(m, d);
+    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
+      const planner::ArmInfo& arm = robot_->arm(s);
+      const sim::Pose target = planner::toolPose(d, arm);
+      std::vector<double> seed(d->qpos, d->qpos + m->nq);
+      for (int k = 0; k < 7; ++k)
+        seed[arm.qposAdr[k]] = std::clamp(seed[arm.qposAdr[k]] + jitter(rng), arm.lower[k], arm.upper[k]);
+      planner::IkOptions loose;
+      loose.maxIterations = 20;
+      const planner::IkOptions tight = planner::withGripPolish(loose);
+      mju_copy(d->qpos, seed.data(), m->nq);
+      const bool a = planner::solveIk(d, arm, target, loose).converged;
+      mj_kinematics(m, d);
+      const sim::Pose looseAt = planner::toolPose(d, arm);
+      mju_copy(d->qpos, seed.data(), m->nq);
+      const planner::IkResult r = planner::solveIk(d, arm, target, tight);
+      EXPECT_EQ(a, r.converged);
+      if (!a || !r.converged) continue;
+      ++both;
+      mj_kinematics(m, d);
+      const sim::Pose reached = planner::toolPose(d, arm);
+      EXPECT_NEAR((reached.p - target.p).norm(), r.positionError, 1e-9);
+      if ((reached.p - target.p).norm() <= tight.polishPositionTolerance + 1e-12 &&
+          reached.q.angularDistance(target.q) <= tight.polishRotationTolerance + 1e-12)
+        ++polished;
+      if ((looseAt.p - target.p).norm() > tight.polishPositionTolerance) ++looseAboveBound;
+    }
+  }
+  ASSERT_GT(both, 100);
+  EXPECT_GE(polished, both * 9 / 10) << polished << " of " << both;
+  // Without the polish the IK stops at the first iterate inside the tolerance.
+  EXPECT_GT(looseAboveBound, 0);
 }
 
 }  // namespace
