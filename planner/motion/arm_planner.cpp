@@ -12,6 +12,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "planner/robot/ik.hpp"
 
@@ -248,9 +249,12 @@ ArmPlan planArmMotion(const ManipWorld& w, Arm side, const std::vector<double>& 
     planner->setRange(0.5);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const auto status = planner->solve(ptc);
+    unsigned iterations = 0;
+    const ob::PlannerTerminationCondition capped([&] { return ptc() || ++iterations > kArmPlanIterations; });
+    const auto status = planner->solve(capped);
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-      out.why = ptc ? "time limit reached while planning the arm" : "RRTConnect found no arm path";
+      out.why = ptc ? "time limit reached while planning the arm"
+                    : "RRTConnect found no arm path in " + std::to_string(kArmPlanIterations) + " iterations";
       out.planSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
       return out;
     }

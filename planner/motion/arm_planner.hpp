@@ -29,6 +29,10 @@ inline constexpr double kFineSweepStep = 2 * kFollowClearance;
 inline constexpr double kCoverSweep = 2 * (kTransitClearance - kFollowClearance);
 // Fine checks (coarse to fine) a line gets before the transit checks that cover the rest.
 inline constexpr std::size_t kLineProbes = 8;
+// RRTConnect iterations one arm plan may take. An arm problem with no path (the goal in a pocket
+// the arm cannot enter) otherwise runs until the solve's time limit; a count, not a time, so the
+// same seed gives the same plan on any machine.
+inline constexpr unsigned kArmPlanIterations = 5000;
 
 struct ArmPlan {
   bool ok = false;
