@@ -31,6 +31,18 @@ class ArmChainTest : public testutil::SceneRobotTest {
       data_->qpos[m->jnt_qposadr[j]] = lo + (hi - lo) * u(rng);
     }
   }
+  // fn(arm, tool pose) for each arm at 100 random configurations (d->qpos there; fn may move it).
+  template <class Fn>
+  void forRandomToolPoses(std::mt19937& rng, Fn fn) {
+    for (int i = 0; i < 100; ++i) {
+      randomQpos(rng);
+      mj_kinematics(model_.get(), data_.get());
+      for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
+        const planner::ArmInfo& arm = robot_->arm(s);
+        fn(s, arm, planner::toolPose(data_.get(), arm));
+      }
+    }
+  }
 };
 
 TEST_F(ArmChainTest, PoseAndJacobianEqualMujocos) {
@@ -69,30 +81,24 @@ TEST_F(ArmChainTest, IkReachesPosesMujocoConfirms) {
   mjData* d = data_.get();
   std::mt19937 rng(9);
   int converged = 0, tried = 0;
-  for (int i = 0; i < 100; ++i) {
-    randomQpos(rng);
+  forRandomToolPoses(rng, [&](plan::Arm s, const planner::ArmInfo& arm, const sim::Pose& target) {
+    std::vector<double> q(d->qpos, d->qpos + m->nq);
+    robot_->setArm(q, s, robot_->keyArm("side", s));
+    mju_copy(d->qpos, q.data(), m->nq);
+    planner::IkOptions o;
+    o.maxIterations = 300;
+    ++tried;
+    if (!planner::solveIk(d, arm, target, o).converged) return;
     mj_kinematics(m, d);
-    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
-      const planner::ArmInfo& arm = robot_->arm(s);
-      const sim::Pose target = planner::toolPose(d, arm);
-      std::vector<double> q(d->qpos, d->qpos + m->nq);
-      robot_->setArm(q, s, robot_->keyArm("side", s));
-      mju_copy(d->qpos, q.data(), m->nq);
-      planner::IkOptions o;
-      o.maxIterations = 300;
-      ++tried;
-      if (!planner::solveIk(d, arm, target, o).converged) continue;
-      mj_kinematics(m, d);
-      const sim::Pose reached = planner::toolPose(d, arm);
-      EXPECT_LE((reached.p - target.p).norm(), o.positionTolerance + 1e-9);
-      EXPECT_LE(reached.q.angularDistance(target.q), o.rotationTolerance + 1e-9);
-      for (int k = 0; k < 7; ++k) {
-        EXPECT_GE(d->qpos[arm.qposAdr[k]], arm.lower[k]);
-        EXPECT_LE(d->qpos[arm.qposAdr[k]], arm.upper[k]);
-      }
-      ++converged;
+    const sim::Pose reached = planner::toolPose(d, arm);
+    EXPECT_LE((reached.p - target.p).norm(), o.positionTolerance + 1e-9);
+    EXPECT_LE(reached.q.angularDistance(target.q), o.rotationTolerance + 1e-9);
+    for (int k = 0; k < 7; ++k) {
+      EXPECT_GE(d->qpos[arm.qposAdr[k]], arm.lower[k]);
+      EXPECT_LE(d->qpos[arm.qposAdr[k]], arm.upper[k]);
     }
-  }
+    ++converged;
+  });
   // Far targets from one seed do not all converge (local method, joint limits); most must.
   EXPECT_GT(converged, tried / 2) << converged << " of " << tried;
 }
@@ -108,36 +114,30 @@ TEST_F(ArmChainTest, GripPolishTightensConvergedSolutions) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> jitter(-0.05, 0.05);
   int both = 0, polished = 0, looseAboveBound = 0;
-  for (int i = 0; i < 100; ++i) {
-    randomQpos(rng);
+  forRandomToolPoses(rng, [&](plan::Arm, const planner::ArmInfo& arm, const sim::Pose& target) {
+    std::vector<double> seed(d->qpos, d->qpos + m->nq);
+    for (int k = 0; k < 7; ++k)
+      seed[arm.qposAdr[k]] = std::clamp(seed[arm.qposAdr[k]] + jitter(rng), arm.lower[k], arm.upper[k]);
+    planner::IkOptions loose;
+    loose.maxIterations = 20;
+    const planner::IkOptions tight = planner::withGripPolish(loose);
+    mju_copy(d->qpos, seed.data(), m->nq);
+    const bool a = planner::solveIk(d, arm, target, loose).converged;
     mj_kinematics(m, d);
-    for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left}) {
-      const planner::ArmInfo& arm = robot_->arm(s);
-      const sim::Pose target = planner::toolPose(d, arm);
-      std::vector<double> seed(d->qpos, d->qpos + m->nq);
-      for (int k = 0; k < 7; ++k)
-        seed[arm.qposAdr[k]] = std::clamp(seed[arm.qposAdr[k]] + jitter(rng), arm.lower[k], arm.upper[k]);
-      planner::IkOptions loose;
-      loose.maxIterations = 20;
-      const planner::IkOptions tight = planner::withGripPolish(loose);
-      mju_copy(d->qpos, seed.data(), m->nq);
-      const bool a = planner::solveIk(d, arm, target, loose).converged;
-      mj_kinematics(m, d);
-      const sim::Pose looseAt = planner::toolPose(d, arm);
-      mju_copy(d->qpos, seed.data(), m->nq);
-      const planner::IkResult r = planner::solveIk(d, arm, target, tight);
-      EXPECT_EQ(a, r.converged);
-      if (!a || !r.converged) continue;
-      ++both;
-      mj_kinematics(m, d);
-      const sim::Pose reached = planner::toolPose(d, arm);
-      EXPECT_NEAR((reached.p - target.p).norm(), r.positionError, 1e-9);
-      if ((reached.p - target.p).norm() <= tight.polishPositionTolerance + 1e-12 &&
-          reached.q.angularDistance(target.q) <= tight.polishRotationTolerance + 1e-12)
-        ++polished;
-      if ((looseAt.p - target.p).norm() > tight.polishPositionTolerance) ++looseAboveBound;
-    }
-  }
+    const sim::Pose looseAt = planner::toolPose(d, arm);
+    mju_copy(d->qpos, seed.data(), m->nq);
+    const planner::IkResult r = planner::solveIk(d, arm, target, tight);
+    EXPECT_EQ(a, r.converged);
+    if (!a || !r.converged) return;
+    ++both;
+    mj_kinematics(m, d);
+    const sim::Pose reached = planner::toolPose(d, arm);
+    EXPECT_NEAR((reached.p - target.p).norm(), r.positionError, 1e-9);
+    if ((reached.p - target.p).norm() <= tight.polishPositionTolerance + 1e-12 &&
+        reached.q.angularDistance(target.q) <= tight.polishRotationTolerance + 1e-12)
+      ++polished;
+    if ((looseAt.p - target.p).norm() > tight.polishPositionTolerance) ++looseAboveBound;
+  });
   ASSERT_GT(both, 100);
   EXPECT_GE(polished, both * 9 / 10) << polished << " of " << both;
   // Without the polish the IK stops at the first iterate inside the tolerance.
