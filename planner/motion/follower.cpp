@@ -10,7 +10,9 @@ bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim:
   mju_copy(d->qpos, state.data(), m->nq);
   IkOptions o;
   o.maxIterations = 200;
-  if (!solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o).converged) return false;
+  o = withGripPolish(o);
+  const IkResult ik = solveIk(d, w.robot().arm(arm), ring * g.ringToTool, o);
+  if (!ik.converged || ik.positionError > kHoldPositionError || ik.rotationError > kHoldRotationError) return false;
   for (int adr : w.robot().arm(arm).qposAdr) state[adr] = d->qpos[adr];
   return true;
 }
@@ -29,11 +31,16 @@ FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp&
   r.q.push_back(w.robot().getArm(state, holder));
   IkOptions o;
   o.maxIterations = 20;
+  o = withGripPolish(o);
   for (int i = from + 1; i <= to; ++i) {
     mju_copy(d->qpos, state.data(), m->nq);
     const IkResult ik = solveIk(d, arm, path[i] * g.ringToTool, o);
     if (!ik.converged) {
       r.stop = "IK did not converge";
+      return r;
+    }
+    if (ik.positionError > kHoldPositionError || ik.rotationError > kHoldRotationError) {
+      r.stop = "IK cannot keep the grasp to 0.1 mm / 0.001 rad";
       return r;
     }
     ArmQ q{};
