@@ -63,7 +63,7 @@ Stats solveTimes(const Group& g) {
   return stats(t);
 }
 
-double solveOverRecheck(const Group& g) {
+double planningOverRecheck(const Group& g) {
   std::vector<double> r;
   for (const RunResult* run : g.ok)
     if (run->solve.time.recheck > 0) r.push_back((run->solve.time.total - run->solve.time.setup) / run->solve.time.recheck);
@@ -88,7 +88,7 @@ json groupSummary(const Group& g, bool execute) {
               {"arm_planning", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.armPlanning; }))},
               {"simplification", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; }))},
               {"setup", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.setup; }))}}},
-            {"planning_over_recheck_median", num(solveOverRecheck(g))},
+            {"planning_over_recheck_median", num(planningOverRecheck(g))},
             {"wall_time_mean", num(meanOf(g.all, [](const RunResult& r) { return r.wall; }))},
             {"grasp_switches_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))},
             {"arm_planning_calls_mean", num(meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))}};

@@ -42,7 +42,7 @@ Stats solveTimes(const Group& g);
 // Median over the solved runs of (time.total - time.setup) / time.recheck (runs without a recheck
 // left out): the planning's cost in units of its own plan's check cost, comparable across
 // machines (the set-up, model compilation, does not scale with the plan). NAN if none.
-double solveOverRecheck(const Group& g);
+double planningOverRecheck(const Group& g);
 // results.json's "summary" entry of a group.
 nlohmann::json groupSummary(const Group& g, bool execute);
 

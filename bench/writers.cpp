@@ -76,6 +76,7 @@ std::string runsTable(const BenchResults& b) {
   std::string lastProblem;
   for (const Group& g : groups(runs, o)) {
     const Stats s = solveTimes(g);
+    const double checkRatio = planningOverRecheck(g);
     const bool first = g.problem != lastProblem;
     lastProblem = g.problem;
     char solved[64];
@@ -92,7 +93,7 @@ std::string runsTable(const BenchResults& b) {
       << secs(meanOf(g.ok, [](const RunResult& r) { return r.solve.time.simplification; })) << " | "
       << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.graspSwitches; }))) << " | "
       << (g.ok.empty() ? "-" : fmt("%.1f", meanOf(g.ok, [](const RunResult& r) { return r.solve.armPlanningCalls; }))) << " | "
-      << (std::isfinite(solveOverRecheck(g)) ? fmt("%.0f", solveOverRecheck(g)) + "x" : "-") << " |";
+      << (std::isfinite(checkRatio) ? fmt("%.0f", checkRatio) + "x" : "-") << " |";
     for (int k = 0; k < modeColumns; ++k) {
       int passed = 0, tried = 0;
       for (const RunResult* r : g.all) {
