@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "exec/servos.hpp"
 #include "planner/robot/robot.hpp"
 #include "planner/grasp/grasp_set.hpp"
 #include "planner/robot/ik.hpp"
@@ -887,20 +888,10 @@ PlanRun runPlan(const std::string& planPath, const std::string& modelOverride, c
   const double cpu0 = threadCpuSeconds();
 
   auto reference = [&](double t, std::vector<double>& q, std::vector<double>& v) {
-    while (seg + 1 < plan.samples.size() && plan.samples[seg + 1].t <= t) ++seg;
-    const plan::Sample& a = plan.samples[seg];
-    const bool inside = seg + 1 < plan.samples.size() && t >= a.t;
+    const exec::PlanPoint at = exec::planPointAt(plan, t, seg);
     for (size_t k = 0; k < plan.joints.size(); ++k) {
-      if (!inside) {
-        q[k] = a.q[k];
-        v[k] = 0;
-        continue;
-      }
-      const plan::Sample& b = plan.samples[seg + 1];
-      const double span = b.t - a.t;
-      const double u = span > 0 ? (t - a.t) / span : 1.0;
-      q[k] = a.q[k] + u * (b.q[k] - a.q[k]);
-      v[k] = span > 0 ? (b.q[k] - a.q[k]) / span : 0.0;
+      q[k] = at.q(k);
+      v[k] = at.v(k);
     }
   };
   std::vector<double> q(plan.joints.size()), v(plan.joints.size());

@@ -54,22 +54,24 @@ void Servos::place(mjData* d, const plan::Sample& s) const {
     if (sv.actuator >= 0) d->ctrl[sv.actuator] = s.q[static_cast<size_t>(sv.planIndex)];
 }
 
+PlanPoint planPointAt(const plan::Plan& p, double t, size_t& seg) {
+  while (seg + 1 < p.samples.size() && p.samples[seg + 1].t <= t) ++seg;
+  PlanPoint at;
+  at.a = &p.samples[seg];
+  if (seg + 1 < p.samples.size() && t >= at.a->t) {
+    at.b = &p.samples[seg + 1];
+    at.span = at.b->t - at.a->t;
+    at.u = at.span > 0 ? (t - at.a->t) / at.span : 1.0;
+  }
+  return at;
+}
+
 void Servos::follow(const plan::Plan& p, double tr, bool still) {
-  while (seg_ + 1 < p.samples.size() && p.samples[seg_ + 1].t <= tr) ++seg_;
-  const plan::Sample& s0 = p.samples[seg_];
-  const bool inside = seg_ + 1 < p.samples.size() && tr >= s0.t;
+  const PlanPoint at = planPointAt(p, tr, seg_);
   for (size_t k = 0; k < servos_.size(); ++k) {
     const size_t pi = static_cast<size_t>(servos_[k].planIndex);
-    if (!inside) {
-      qref_[k] = s0.q[pi];
-      vref_[k] = 0;
-      continue;
-    }
-    const plan::Sample& s1 = p.samples[seg_ + 1];
-    const double span = s1.t - s0.t;
-    const double u = span > 0 ? (tr - s0.t) / span : 1.0;
-    qref_[k] = s0.q[pi] + u * (s1.q[pi] - s0.q[pi]);
-    vref_[k] = span > 0 && !still ? (s1.q[pi] - s0.q[pi]) / span : 0.0;
+    qref_[k] = at.q(pi);
+    vref_[k] = still ? 0.0 : at.v(pi);
   }
 }
 

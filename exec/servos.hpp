@@ -11,6 +11,17 @@
 
 namespace tangle::exec {
 
+// Where plan time t falls between the samples, for the linear reference: `seg` advances from its
+// last value (never back). Before the first sample or past the last, b is null and a is held.
+struct PlanPoint {
+  const plan::Sample* a = nullptr;
+  const plan::Sample* b = nullptr;
+  double u = 0, span = 0;
+  double q(size_t joint) const { return b ? a->q[joint] + u * (b->q[joint] - a->q[joint]) : a->q[joint]; }
+  double v(size_t joint) const { return b && span > 0 ? (b->q[joint] - a->q[joint]) / span : 0.0; }
+};
+PlanPoint planPointAt(const plan::Plan& p, double t, size_t& seg);
+
 struct Servo {
   int planIndex = -1;  // index into Plan::joints
   int qposAdr = -1, dofAdr = -1;
