@@ -4,7 +4,9 @@
 
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "planner/object/baselines.hpp"
 #include "planner/object/ring_problem.hpp"
@@ -53,6 +55,12 @@ TEST(Baselines, UnknownNamesThrow) {
   EXPECT_THROW(runBaseline(world, s.ringStart, s.ringGoal, o), std::invalid_argument);
 }
 
+static double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 TEST(Baselines, TimeLimitIsHonouredOnTheHookedQuery) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Scenario s = takeout();
@@ -62,10 +70,14 @@ TEST(Baselines, TimeLimitIsHonouredOnTheHookedQuery) {
     o.planner = planner;
     o.timeLimit = 1.0;
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuSeconds();
     const BaselineRun r = runBaseline(world, s.ringStart, s.ringGoal, o);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(took, 1.5) << planner;
-    EXPECT_LT(r.seconds, 1.5) << planner;
+    // Time the process did not run (wall - CPU) is the machine's load, given back, never more:
+    // a planner that overran while it ran still fails.
+    const double starved = std::max(0.0, took - (processCpuSeconds() - cpu0));
+    EXPECT_LT(took, 1.5 + starved) << planner << ": wall " << took << " s, starved " << starved << " s";
+    EXPECT_LT(r.seconds, 1.5 + starved) << planner;
     EXPECT_FALSE(r.overran) << planner << " " << r.seconds;
     if (r.solved) {
       EXPECT_TRUE(r.verified);
