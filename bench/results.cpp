@@ -80,16 +80,11 @@ json runToJson(const RunResult& r, const std::string& outDir) {
             {"time", plan::timesToJson(s.time)},
             {"wall_time", r.wall},
             {"cpu_time", r.cpu},
-            {"grasp_switches", s.graspSwitches},
-            {"arm_planning_calls", s.armPlanningCalls},
-            {"grasps_evaluated", s.graspsEvaluated},
-            {"backtracks", s.backtracks},
-            {"samples", s.samples},
-            {"motion_seconds", s.motionSeconds},
             {"host", r.host},
             {"cpu_model", r.cpuModel},
             {"commit", r.commit},
             {"physics", nullptr}};
+  plan::addCounts(j, s);
   if (r.signal) j["signal"] = r.signal;
   if (r.executed)
     j["physics"] = {{"passed", r.physicsPassed}, {"exit_code", r.execExitCode}, {"wall_time", r.execWall},
@@ -139,12 +134,7 @@ RunResult runFromJson(const json& j, const std::string& outDir, const std::strin
   r.solve.time = plan::parseTimes(get(j, "time", at + ".time"), where, at + ".time");
   r.wall = num("wall_time");
   r.cpu = num("cpu_time");
-  r.solve.graspSwitches = count("grasp_switches");
-  r.solve.armPlanningCalls = count("arm_planning_calls");
-  r.solve.graspsEvaluated = count("grasps_evaluated");
-  r.solve.backtracks = count("backtracks");
-  r.solve.samples = jio::integer(get(j, "samples", at + ".samples"), where, at + ".samples");
-  r.solve.motionSeconds = num("motion_seconds");
+  plan::parseCounts(j, r.solve, where, at + ".");
   const json& ph = get(j, "physics", at + ".physics");
   if (!ph.is_null()) {
     const std::string p = at + ".physics";

@@ -28,21 +28,41 @@ SolveTimes parseTimes(const json& t, const std::string& where, const std::string
   return r;
 }
 
+void addCounts(json& j, const SolveReport& r) {
+  j["arm_planning_calls"] = r.armPlanningCalls;
+  j["grasp_switches"] = r.graspSwitches;
+  j["grasps_evaluated"] = r.graspsEvaluated;
+  j["backtracks"] = r.backtracks;
+  j["samples"] = r.samples;
+  j["motion_seconds"] = r.motionSeconds;
+}
+
+void parseCounts(const json& j, SolveReport& r, const std::string& where, const std::string& prefix) {
+  using namespace json_io;
+  const auto count = [&](const std::string& key) {
+    const std::int64_t v = integer(member(j, key, where, prefix + key), where, prefix + key);
+    if (v < 0 || v > (std::int64_t{1} << 40)) throw InputError(where, prefix + key, "out of range");
+    return v;
+  };
+  r.armPlanningCalls = static_cast<int>(count("arm_planning_calls"));
+  r.graspSwitches = static_cast<int>(count("grasp_switches"));
+  r.graspsEvaluated = static_cast<int>(count("grasps_evaluated"));
+  r.backtracks = static_cast<int>(count("backtracks"));
+  r.samples = count("samples");
+  r.motionSeconds = number(member(j, "motion_seconds", where, prefix + "motion_seconds"), where, prefix + "motion_seconds");
+}
+
 json reportToJson(const SolveReport& r) {
-  return {{"success", r.success},
+  json j = {{"success", r.success},
           {"failure", r.failure},
           {"failed_phase", name(r.failedPhase)},
           {"scenario", r.scenario},
           {"problem", r.problem},
           {"seed", r.seed},
           {"strategy", name(r.strategy)},
-          {"time", timesToJson(r.time)},
-          {"arm_planning_calls", r.armPlanningCalls},
-          {"grasp_switches", r.graspSwitches},
-          {"grasps_evaluated", r.graspsEvaluated},
-          {"backtracks", r.backtracks},
-          {"samples", r.samples},
-          {"motion_seconds", r.motionSeconds}};
+          {"time", timesToJson(r.time)}};
+  addCounts(j, r);
+  return j;
 }
 
 SolveReport parseReport(const json& j, const std::string& where) {
@@ -50,11 +70,6 @@ SolveReport parseReport(const json& j, const std::string& where) {
   if (!j.is_object()) throw InputError(where, "", std::string("expected a JSON object, got ") + j.type_name());
   const auto field = [&](const json& obj, const std::string& key, const std::string& path) -> const json& {
     return member(obj, key, where, path);
-  };
-  const auto count = [&](const std::string& key) {
-    const std::int64_t v = integer(field(j, key, key), where, key);
-    if (v < 0 || v > (std::int64_t{1} << 40)) throw InputError(where, key, "out of range");
-    return v;
   };
   SolveReport r;
   r.success = boolean(field(j, "success", "success"), where, "success");
@@ -70,12 +85,7 @@ SolveReport parseReport(const json& j, const std::string& where) {
   r.seed = static_cast<std::uint64_t>(seed);
   r.strategy = parseName<Strategy>(string(field(j, "strategy", "strategy"), where, "strategy"), where, "strategy");
   r.time = parseTimes(field(j, "time", "time"), where, "time");
-  r.armPlanningCalls = static_cast<int>(count("arm_planning_calls"));
-  r.graspSwitches = static_cast<int>(count("grasp_switches"));
-  r.graspsEvaluated = static_cast<int>(count("grasps_evaluated"));
-  r.backtracks = static_cast<int>(count("backtracks"));
-  r.samples = count("samples");
-  r.motionSeconds = number(field(j, "motion_seconds", "motion_seconds"), where, "motion_seconds");
+  parseCounts(j, r, where, "");
   return r;
 }
 

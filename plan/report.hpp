@@ -35,6 +35,11 @@ struct SolveReport {
 nlohmann::json timesToJson(const SolveTimes& t);
 SolveTimes parseTimes(const nlohmann::json& j, const std::string& where, const std::string& field);
 
+// The solve's counters (arm_planning_calls ... motion_seconds), flat in report.json and in a
+// benchmark run of results.json: added to `j`, and read back naming fields `prefix` + key.
+void addCounts(nlohmann::json& j, const SolveReport& r);
+void parseCounts(const nlohmann::json& j, SolveReport& r, const std::string& where, const std::string& prefix);
+
 nlohmann::json reportToJson(const SolveReport& r);
 // Every problem is InputError(where, field, reason).
 SolveReport parseReport(const nlohmann::json& j, const std::string& where);
