@@ -1,4 +1,5 @@
-// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] [--threads N] --out DIR
+// `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] [--threads N]
+//  [--support real|fixture|START,GOAL] --out DIR
 //  [--execute [--grasp friction|weld] [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]...
 //   [--no-replan] [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json
@@ -32,6 +33,7 @@ struct SolveArgs {
   bool execute = false, noReplan = false, render = false;
   std::string size = "640x480";
   std::string grasp = "friction";
+  std::string support;  // "" = the scenario's; WORD or START,GOAL
   std::vector<std::string> disturb;
   double replanTimeLimit = -1;  // <= 0: the scenario's time limit
 };
@@ -90,7 +92,13 @@ int run(const SolveArgs& a) {
   exec::parseGraspMode(a.grasp, "command line", "--grasp");  // bad input before the solve, not after
   if (a.render && !disturbances.empty())
     throw InputError("command line", "--render", "filming a disturbed run is not supported yet (drop --disturb)");
-  const planner::Scenario s = planner::loadScenario(a.scenario);
+  planner::Scenario s = planner::loadScenario(a.scenario);
+  if (!a.support.empty()) {
+    const auto comma = a.support.find(',');
+    s.startSupport = planner::parseSupport(a.support.substr(0, comma), "command line", "--support");
+    s.goalSupport = comma == std::string::npos ? s.startSupport
+                                               : planner::parseSupport(a.support.substr(comma + 1), "command line", "--support");
+  }
   std::filesystem::create_directories(a.out);
   o.seed = a.seed;
   // OMPL draws every planner's RNG seed from one process-wide generator: seed it once, here,
@@ -128,6 +136,9 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "level 2's threads (default 2; the plan does not depend on it)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_option("--support", a->support,
+                  "real|fixture, or START,GOAL (e.g. real,fixture): how the ring is held when no gripper holds it, "
+                  "overriding the scenario's ring.support (docs/physics.md)");
   cmd->add_flag("--execute", a->execute, "play the plan in physics; writes DIR/execution.json, exit 1 if it fails");
   cmd->add_option("--disturb", a->disturb,
                   "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m) or "

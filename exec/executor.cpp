@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -237,13 +238,13 @@ class Playback {
   ExecutionResult finish() {
     r_.samples = static_cast<int>(plan_.samples.size());
     r_.events = static_cast<int>(plan_.events.size());
-    r_.goalRing = plan_.goalRing;
+    r_.goalRing = plan_.restingGoal();  // a resting goal: where physics settled it at planning time
     r_.simTime = static_cast<double>(r_.steps) * dt_;
     r_.frames = nextFrame_;
     mj_forward(m_, d_);
     r_.finalRing = bodyPose(d_, scene_.puzzle.ringBody);
-    r_.finalPositionError = (r_.finalRing.p - plan_.goalRing.p).norm();
-    r_.finalAngleError = sim::angleBetween(r_.finalRing.q, plan_.goalRing.q);
+    r_.finalPositionError = (r_.finalRing.p - r_.goalRing.p).norm();
+    r_.finalAngleError = sim::angleBetween(r_.finalRing.q, r_.goalRing.q);
     r_.finalSpeed = Eigen::Vector3d(d_->qvel + scene_.ringDof).norm();
     r_.finalSpin = Eigen::Vector3d(d_->qvel + scene_.ringDof + 3).norm();
     static_cast<Measured&>(r_) = measurements_.finish(servos_, plan_);
@@ -251,6 +252,14 @@ class Playback {
     r_.goalSupport.fixture = m_->eq_active[mj_name2id(m_, mjOBJ_EQUALITY, "ring_fixture")] != 0;
     r_.goalSupport.touching = ringTouches(m_, d_, scene_);
     r_.reasons = verdict(r_, r_.finalPositionError, r_.finalAngleError, r_.finalSpeed, o_, m_, d_);
+    if (plan_.goalSupport == plan::Support::Resting) {  // at rest on what carries it: not the robot, not the floor
+      const auto& touch = r_.goalSupport.touching;
+      const bool carried = std::any_of(touch.begin(), touch.end(), [](const std::string& c) { return c != "robot" && c != "world"; });
+      std::string list;
+      for (const auto& c : touch) list += (list.empty() ? "" : ", ") + c;
+      if (!carried || std::find(touch.begin(), touch.end(), "robot") != touch.end())
+        r_.reasons.push_back("the ring does not rest on its support at the end (it touches: " + (list.empty() ? "nothing" : list) + ")");
+    }
     r_.passed = r_.reasons.empty();
     r_.replans = replanning_.records();
     r_.disturbancesApplied = disturbances_.applied();

@@ -175,6 +175,12 @@ const std::vector<std::string>& planJointNames() {
   return names;
 }
 
+const sim::Pose& Plan::restingGoal() const {
+  for (const SupportContact& c : supportContacts)
+    if (c.segment == "drop") return c.settled;
+  return goalRing;
+}
+
 int Plan::jointIndex(const std::string& name) const {
   const auto it = std::find(joints.begin(), joints.end(), name);
   return it == joints.end() ? -1 : static_cast<int>(it - joints.begin());
@@ -190,6 +196,22 @@ void validatePlan(const Plan& p, const std::string& where, const CheckOptions& o
   checkPose(p.goalRing, where, "goal_ring");
   checkSamples(p, where, o);
   checkSampleHolders(p, checkEvents(p, where, o), where, o);
+  for (size_t i = 0; i < p.supportContacts.size(); ++i) {
+    const SupportContact& c = p.supportContacts[i];
+    const std::string at = indexed("support_contacts", i);
+    const bool lift = c.segment == "lift";
+    if (!lift && c.segment != "drop") throw InputError(where, at + ".segment", "is '" + c.segment + "', expected lift or drop");
+    if ((lift ? p.startSupport : p.goalSupport) != Support::Resting)
+      throw InputError(where, at + ".segment", "a " + c.segment + " needs a resting support at that end");
+    const int last = static_cast<int>(p.samples.size()) - 1;
+    if (c.from < 0 || c.to < c.from || c.to > last || (lift && c.from != 0) || (!lift && (c.from != last || c.to != last)))
+      throw InputError(where, at, "samples [" + std::to_string(c.from) + ", " + std::to_string(c.to) +
+                                      "] are not a stretch at the " + (lift ? "start" : "end") + " of the plan");
+    if (!(c.maxDepth >= 0 && c.maxDepth <= kMaxSupportDepth))
+      throw InputError(where, at + ".max_depth_m", "must be in [0, " + fmt(kMaxSupportDepth) + "] m");
+    checkPose(c.settled, where, at + ".settled");
+    checkPose(c.free, where, at + ".free");
+  }
 }
 
 namespace {
@@ -258,6 +280,22 @@ Plan parsePlan(const json& j, const std::string& where, const CheckOptions& o) {
   p.graspSwitches = static_cast<int>(switches);
   p.samples = parseArray<Sample>(j, "samples", where, parseSample);
   p.events = parseArray<Event>(j, "events", where, parseEvent);
+  if (j.contains("support_contacts"))
+    p.supportContacts = parseArray<SupportContact>(j, "support_contacts", where, [](const json& c, const std::string& w, const std::string& at) {
+      if (!c.is_object()) throw InputError(w, at, "expected an object, got " + typeName(c));
+      SupportContact x;
+      x.segment = string(member(c, "segment", w, at + ".segment"), w, at + ".segment");
+      x.support = string(member(c, "support", w, at + ".support"), w, at + ".support");
+      const std::int64_t from = integer(member(c, "from", w, at + ".from"), w, at + ".from");
+      const std::int64_t to = integer(member(c, "to", w, at + ".to"), w, at + ".to");
+      if (from < 0 || to < 0 || from > 100000000 || to > 100000000) throw InputError(w, at, "sample index out of range");
+      x.from = static_cast<int>(from);
+      x.to = static_cast<int>(to);
+      x.maxDepth = number(member(c, "max_depth_m", w, at + ".max_depth_m"), w, at + ".max_depth_m");
+      x.settled = pose7(member(c, "settled", w, at + ".settled"), w, at + ".settled");
+      x.free = pose7(member(c, "free", w, at + ".free"), w, at + ".free");
+      return x;
+    });
   validatePlan(p, where, o);
   return p;
 }
@@ -294,6 +332,13 @@ json planToJson(const Plan& p) {
                       {"grasp_name", e.graspName}});
   j["events"] = std::move(events);
   j["grasp_switches"] = p.graspSwitches;
+  if (!p.supportContacts.empty()) {
+    json c = json::array();
+    for (const SupportContact& x : p.supportContacts)
+      c.push_back({{"segment", x.segment}, {"support", x.support}, {"from", x.from}, {"to", x.to},
+                   {"max_depth_m", x.maxDepth}, {"settled", x.settled.toArray7()}, {"free", x.free.toArray7()}});
+    j["support_contacts"] = std::move(c);
+  }
   return j;
 }
 

@@ -40,6 +40,20 @@ struct Event {
   std::string graspName;   // may be empty
 };
 
+// A resting end (docs/physics.md, "Supports"). "lift": the stretch of samples from the start on
+// which the ring goes from where physics settled it to the free pose level 1 plans from, and
+// may touch its support. "drop": the plan ends at the free pose above the settled goal, where
+// the last release lets physics put the ring down (from = to = the last sample; no contact).
+struct SupportContact {
+  std::string segment;       // "lift" or "drop"
+  std::string support;       // the support body the ring rests on ("card", "table")
+  int from = 0, to = 0;      // sample indices, inclusive
+  double maxDepth = 0;       // m: ring-support contact allowed there up to this depth
+  sim::Pose settled, free;   // world: where physics put the ring, and the pose planned from / to
+};
+// The deepest ring-support contact a plan may declare (the executor's penetration bound).
+inline constexpr double kMaxSupportDepth = 0.001;
+
 struct Plan {
   std::string path;        // file it was read from ("" when built in memory)
   int version = 1;
@@ -53,8 +67,11 @@ struct Plan {
   std::vector<Sample> samples;
   std::vector<Event> events;
   int graspSwitches = 0;
+  std::vector<SupportContact> supportContacts;  // empty for fixture ends
 
   double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
+  // Where the ring should be at rest after the plan: the settled goal of a "drop", else goalRing.
+  const sim::Pose& restingGoal() const;
   int jointIndex(const std::string& name) const;  // -1 if not listed
 };
 

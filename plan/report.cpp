@@ -29,7 +29,7 @@ SolveTimes parseTimes(const json& t, const std::string& where, const std::string
 }
 
 json reportToJson(const SolveReport& r) {
-  return {{"success", r.success},
+  json j = {{"success", r.success},
           {"failure", r.failure},
           {"failed_phase", name(r.failedPhase)},
           {"scenario", r.scenario},
@@ -43,6 +43,8 @@ json reportToJson(const SolveReport& r) {
           {"backtracks", r.backtracks},
           {"samples", r.samples},
           {"motion_seconds", r.motionSeconds}};
+  if (!r.supports.is_null()) j["supports"] = r.supports;
+  return j;
 }
 
 SolveReport parseReport(const json& j, const std::string& where) {
@@ -76,6 +78,10 @@ SolveReport parseReport(const json& j, const std::string& where) {
   r.backtracks = static_cast<int>(count("backtracks"));
   r.samples = count("samples");
   r.motionSeconds = number(field(j, "motion_seconds", "motion_seconds"), where, "motion_seconds");
+  if (j.contains("supports")) {
+    if (!j["supports"].is_object()) throw InputError(where, "supports", std::string("expected an object, got ") + j["supports"].type_name());
+    r.supports = j["supports"];
+  }
   return r;
 }
 

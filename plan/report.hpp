@@ -29,6 +29,9 @@ struct SolveReport {
   int armPlanningCalls = 0, graspSwitches = 0, graspsEvaluated = 0, backtracks = 0;
   long long samples = 0;
   double motionSeconds = 0;                   // the plan's duration
+  // Resting ends (docs/physics.md, "Supports"): the settle and the lift / set-down of each, as
+  // written ({"start": {...}, "goal": {...}}); null for fixture ends (not written).
+  nlohmann::json supports;
 };
 
 // report.json's "time" object (also a benchmark run's in results.json), and back.

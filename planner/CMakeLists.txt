@@ -42,7 +42,8 @@ add_library(tangle_manipulation
   manipulation/search.cpp
   manipulation/moves.cpp
   manipulation/two_level.cpp
-  manipulation/replan.cpp)
+  manipulation/replan.cpp
+  manipulation/supports.cpp)
 target_link_libraries(tangle_manipulation PUBLIC tangle_motion tangle_world tangle_object tangle_scenario
   tangle_exec tangle_plan ${OMPL_LIBRARIES})
 

@@ -25,6 +25,12 @@ std::string problemName(Problem p) {
   return "?";
 }
 
+Support parseSupport(const std::string& word, const std::string& where, const std::string& field) {
+  if (word == "real") return Support::Resting;
+  if (word == "resting" || word == "fixture") return plan::parseName<Support>(word, where, field);
+  throw InputError(where, field, "unknown support '" + word + "' (real, resting or fixture)");
+}
+
 sim::Pose parsePoseSpec(const std::string& spec, const std::string& where, const std::string& field) {
   const auto colon = spec.find(':');
   const std::string nums = spec.substr(0, colon);
@@ -106,9 +112,7 @@ struct Reader {
     if (ec) throw InputError(path, field, "file '" + p.string() + "': " + ec.message());
     return canonical.string();
   }
-  Support support(const YAML::Node& n, const std::string& field) const {
-    return plan::parseName<Support>(str(n, field), path, field);
-  }
+  Support support(const YAML::Node& n, const std::string& field) const { return parseSupport(str(n, field), path, field); }
 };
 
 }  // namespace
@@ -147,6 +151,7 @@ Scenario readScenario(const std::string& path, const YAML::Node& root) {
   if (!ring.IsMap()) throw InputError(path, "ring", "must be a map with start and goal");
   s.ringStart = r.pose(r.need(ring, "start", "ring.start"), "ring.start");
   s.ringGoal = r.pose(r.need(ring, "goal", "ring.goal"), "ring.goal");
+  if (ring["support"]) s.startSupport = s.goalSupport = r.support(ring["support"], "ring.support");
   if (ring["start_support"]) s.startSupport = r.support(ring["start_support"], "ring.start_support");
   if (ring["goal_support"]) s.goalSupport = r.support(ring["goal_support"], "ring.goal_support");
   if (const YAML::Node pl = root["planning"]) {

@@ -39,6 +39,10 @@ struct Scenario {
   std::string camera;          // scene camera for videos; empty: the renderer's default
 };
 
+// A support word: `real` (= `resting`: the ring lies on the card or the table by contact) or
+// `fixture` (the paper's: held where it is). Else InputError(where, field, ...).
+Support parseSupport(const std::string& word, const std::string& where, const std::string& field);
+
 // Reads and checks a scenario; every problem is InputError(path, field, reason).
 Scenario loadScenario(const std::string& path);
 

@@ -8,10 +8,10 @@
 
 namespace tangle::planner {
 
-sim::ModelPtr SceneModels::compile(const std::string& file) {
+sim::ModelPtr SceneModels::compile(const std::string& file, const std::string& extras) {
   ++compiles_;
-  if (s_.obstacles.empty()) return sim::loadModel(file);
-  return sim::loadModelWithExtras(file, obstacleXml(s_, obstacleCard()), s_.path);
+  if (s_.obstacles.empty() && extras.empty()) return sim::loadModel(file);
+  return sim::loadModelWithExtras(file, (s_.obstacles.empty() ? "" : obstacleXml(s_, obstacleCard())) + extras, s_.path);
 }
 
 const sim::Pose& SceneModels::obstacleCard() {
@@ -30,7 +30,7 @@ const sim::Pose& SceneModels::obstacleCard() {
 sim::ModelPtr SceneModels::takeObject() {
   if (objectTaken_) throw std::logic_error("SceneModels: the object model is handed over once");
   objectTaken_ = true;
-  return compile(s_.objectModel);
+  return compile(s_.objectModel, objectExtras_);
 }
 
 sim::ModelPtr SceneModels::takeScene() {

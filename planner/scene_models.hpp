@@ -22,6 +22,9 @@ class SceneModels {
   // The compiled model, once (a second call is a logic_error). Errors are InputError naming the
   // model file.
   sim::ModelPtr takeObject();
+  // MJCF world bodies added to the object model only (before takeObject): the scene's static
+  // supports level 1 must see when a resting end needs them (docs/physics.md, "Supports").
+  void addObjectExtras(const std::string& worldbodyXml) { objectExtras_ += worldbodyXml; }
   // The scene: the last model MuJoCo parses until another compile (so mj_saveLastXML right
   // after this call saves it). With obstacles and no card_pose, the scene must place the card
   // where the object model does, or the two levels would see the obstacles in different places:
@@ -35,9 +38,10 @@ class SceneModels {
   int compiles() const { return compiles_; }
 
  private:
-  sim::ModelPtr compile(const std::string& file);
+  sim::ModelPtr compile(const std::string& file, const std::string& extras = "");
 
   Scenario s_;
+  std::string objectExtras_;
   bool objectTaken_ = false, sceneTaken_ = false;
   std::optional<sim::Pose> obstacleCard_;
   int compiles_ = 0;

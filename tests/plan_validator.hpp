@@ -145,6 +145,40 @@ Report validate(const std::string& dir, TopologyFn expectLink, double tolerance 
     mj_collision(m, d);
   };
   auto holds = [](const std::string& h, int side) { return h == "both" || h == (side == 0 ? "right" : "left"); };
+  // Support contacts (a resting end's lift / set-down): in those sample ranges the ring may touch
+  // the named support body (and its subtree) up to the declared depth, which may be at most 1 mm
+  // and only at a resting end, at the start (lift) or the end (set-down) of the plan.
+  struct SupportRange {
+    int from, to, body;
+    double depth;
+  };
+  std::vector<SupportRange> supports;
+  if (plan.contains("support_contacts")) {
+    for (const auto& c : plan["support_contacts"]) {
+      const std::string seg = c.at("segment"), name = c.at("support");
+      const int from = c.at("from"), to = c.at("to");
+      const double depth = c.at("max_depth_m");
+      const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+      const bool lift = seg == "lift";
+      const int last = static_cast<int>(plan.at("samples").size()) - 1;
+      if (body < 0) r.fail("support_contacts: no body '" + name + "'");
+      if (!lift && seg != "drop") r.fail("support_contacts: unknown segment " + seg);
+      if (plan.at(lift ? "start_support" : "goal_support") != "resting") r.fail("support_contacts: " + seg + " at a fixture end");
+      if ((lift && from != 0) || (!lift && (from != last || to != last)) || from > to) r.fail("support_contacts: " + seg + " is not at its end of the plan");
+      if (!(depth >= 0 && depth <= 0.001)) r.fail("support_contacts: " + seg + " allows " + std::to_string(depth * 1e3) + " mm");
+      if (body >= 0 && lift) supports.push_back({from, to, body, depth});  // a drop allows no contact
+    }
+  }
+  auto supportAllows = [&](size_t i, bool midpoint, int b1, int b2, double depth) {
+    const int other = b1 == ringBody ? b2 : b2 == ringBody ? b1 : -1;
+    if (other < 0) return false;
+    for (const auto& sr : supports)
+      if (static_cast<int>(i) >= sr.from && static_cast<int>(i) + (midpoint ? 1 : 0) <= sr.to &&
+          detail::inSubtree(m, other, sr.body) && depth <= sr.depth)
+        return true;
+    return false;
+  };
+  bool midpointCheck = false;
   auto checkContacts = [&](const std::string& holder, size_t i, const char* what) {
     ++r.checked;
     for (int c = 0; c < d->ncon; ++c) {
@@ -156,7 +190,7 @@ Report validate(const std::string& dir, TopologyFn expectLink, double tolerance 
         if (holds(holder, side) && ((b1 == ringBody && detail::inSubtree(m, b2, palm[side])) ||
                                     (b2 == ringBody && detail::inSubtree(m, b1, palm[side]))))
           allowed = true;
-      if (allowed) continue;
+      if (allowed || supportAllows(i, midpointCheck, b1, b2, -con.dist)) continue;
       r.worstPenetration = std::max(r.worstPenetration, -con.dist);
       std::ostringstream o;
       o << what << " " << i << ": " << mj_id2name(m, mjOBJ_GEOM, con.geom1) << " vs "
@@ -179,6 +213,7 @@ Report validate(const std::string& dir, TopologyFn expectLink, double tolerance 
     if (s["t"].get<double>() < lastT) r.fail("time goes backwards at sample " + std::to_string(i));
     lastT = s["t"].get<double>();
     setSample(s, 0, nullptr);
+    midpointCheck = false;
     checkContacts(holder, i, "sample");
     // Joint limits.
     for (size_t k = 0; k < adr.size(); ++k) {
@@ -236,6 +271,7 @@ Report validate(const std::string& dir, TopologyFn expectLink, double tolerance 
       const bool hr = holds(holder, 0) || holds(nh, 0), hl = holds(holder, 1) || holds(nh, 1);
       mid = hr && hl ? "both" : hr ? "right" : hl ? "left" : "none";
       setSample(s, 0.5, &n);
+      midpointCheck = true;
       checkContacts(mid, i, "midpoint");
     }
   }

@@ -30,8 +30,8 @@ bool searchDebug() {
 }
 
 Search::Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o, ob::PlannerTerminationCondition ptc,
-               plan::SolveReport& stats)
-    : w_(w), path_(std::move(path)), o_(o), ptc_(std::move(ptc)), st_(stats), d_(w.scratchData()) {
+               plan::SolveReport& stats, SupportSegments supports)
+    : w_(w), path_(std::move(path)), supports_(supports), o_(o), ptc_(std::move(ptc)), st_(stats), d_(w.scratchData()) {
   for (int t = 1; t < workers(); ++t) workerData_.push_back(w.scratchData());
   for (Arm s : {Arm::Right, Arm::Left}) {
     rest_[static_cast<std::size_t>(plan::index(s))] = w.robot().keyArm("side", s);
@@ -46,7 +46,7 @@ std::optional<Track> Search::run(SearchFailure& failure) {
     w_.robot().setFingers(state, s, Robot::kFingerOpen);
   }
   w_.setRing(state, path_.front());
-  if (const auto c = w_.checkFollow(state, std::nullopt); !c.valid) {
+  if (const auto c = w_.checkFollow(state, std::nullopt, false, supports_.depthAt(0)); !c.valid) {
     failure = {"the robot's rest pose collides at the start: " + w_.describeFollow(c), FailedPhase::FirstGrasp};
     return std::nullopt;
   }
@@ -95,7 +95,7 @@ std::optional<Track> Search::resumeHolding(const ResumeState& st, Arm arm, std::
   actual.ringToTool = path_.front().inverse() * toolPose(d_.get(), w_.robot().arm(arm));
   w_.robot().setFingers(state, arm, actual.closedFinger);
   const int end = static_cast<int>(path_.size()) - 1;
-  const FollowResult follow = followPath(w_, d_.get(), arm, actual, path_, 0, end, state);
+  const FollowResult follow = followPath(w_, d_.get(), arm, actual, path_, 0, end, state, supports_);
   if (follow.last < 0) {
     failure = {"the " + plan::nameString(arm) + " gripper cannot hold the ring at its current pose: " + follow.stop,
                FailedPhase::Resume};
@@ -275,7 +275,8 @@ std::optional<Search::Candidate> Search::evaluate(Arm s, const Grasp& g, int k, 
     if (!graspIk(w_, d, s, g, path_[static_cast<size_t>(k)], q)) continue;
     w_.robot().setFingers(q, s, g.closedFinger);
     // Both hold at the hand-off (or only s at the start).
-    if (w_.checkFollow(q, holder ? std::optional<Arm>() : std::optional<Arm>(s), holder.has_value()).valid) {
+    if (w_.checkFollow(q, holder ? std::optional<Arm>() : std::optional<Arm>(s), holder.has_value(),
+                       supports_.depthAt(k)).valid) {
       found = true;
       break;
     }
@@ -287,7 +288,7 @@ std::optional<Search::Candidate> Search::evaluate(Arm s, const Grasp& g, int k, 
     w_.robot().setArm(alone, *holder, rest(*holder));
     w_.robot().setFingers(alone, *holder, Robot::kFingerOpen);
   }
-  c.follow = followPath(w_, d, s, g, path_, k, end, alone);
+  c.follow = followPath(w_, d, s, g, path_, k, end, alone, supports_);
   if (c.follow.last < k) return std::nullopt;
   return c;
 }

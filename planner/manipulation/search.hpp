@@ -35,8 +35,9 @@ struct SearchFailure {
 class Search {
  public:
   // `stats`: the report whose counts and phase times the search adds to.
+  // `supports`: the path's lift / set-down, where the ring may touch its supports.
   Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOptions& o,
-         ompl::base::PlannerTerminationCondition ptc, plan::SolveReport& stats);
+         ompl::base::PlannerTerminationCondition ptc, plan::SolveReport& stats, SupportSegments supports = {});
 
   // Track from the ring on its fixture at path[0] to the goal.
   std::optional<Track> run(SearchFailure& failure);
@@ -108,6 +109,7 @@ class Search {
 
   const ManipWorld& w_;
   std::vector<sim::Pose> path_;
+  SupportSegments supports_;
   const SolveOptions& o_;
   ompl::base::PlannerTerminationCondition ptc_;
   plan::SolveReport& st_;

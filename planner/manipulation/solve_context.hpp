@@ -20,6 +20,8 @@ class SolveContext {
 
   const Scenario& scenario() const { return models_.scenario(); }
   const SceneModels& models() const { return models_; }
+  // Static scene bodies for level 1's world only; before the first ringWorld call.
+  void addObjectExtras(const std::string& worldbodyXml) { models_.addObjectExtras(worldbodyXml); }
 
   // Level 1's world with the card at `card` (world; null: where the scenario puts it).
   std::shared_ptr<const RingWorld> ringWorld(const sim::Pose* card);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "planner/manipulation/search.hpp"
+#include "planner/manipulation/supports.hpp"
 #include "planner/manipulation/track.hpp"
 #include "planner/object/ring_planner.hpp"
 #include "planner/object/ring_problem.hpp"
@@ -50,6 +51,10 @@ struct SolveRun {
   // the failure in the report when there is no path.
   bool ringPath(SolveContext& ctx, const sim::Pose* card, const SolveOptions& o, const sim::Pose& from,
                 bool checkPoses, RingQueryResult& ring) {
+    return ringPath(ctx, card, o, from, ctx.scenario().ringGoal, checkPoses, ring);
+  }
+  bool ringPath(SolveContext& ctx, const sim::Pose* card, const SolveOptions& o, const sim::Pose& from,
+                const sim::Pose& goal, bool checkPoses, RingQueryResult& ring) {
     const Scenario& s = ctx.scenario();
     const std::shared_ptr<const RingWorld> world = ctx.ringWorld(card);
     if (checkPoses) checkScenarioPoses(s, *world);
@@ -57,7 +62,7 @@ struct SolveRun {
     params.resolution = s.resolution;
     RingPlanner ringPlanner(world, ctx.roadmap(), params, o.seed);
     res.report.time.setup += since(t0);
-    ring = ringPlanner.query(from, s.ringGoal, ptc);
+    ring = ringPlanner.query(from, goal, ptc);
     res.report.time.ringPlanning = ring.seconds;
     if (ring.solved) return true;
     fail("ring path: " + ring.failure, ptc ? FailedPhase::TimeLimit : FailedPhase::RingPlanning);
@@ -65,9 +70,9 @@ struct SolveRun {
   }
 
   // The level-1 path in world coordinates; the plan's start, goal and joints.
-  std::vector<sim::Pose> worldPath(const RingQueryResult& ring, const ManipWorld& w) {
+  std::vector<sim::Pose> worldPath(const std::vector<sim::Pose>& cardPath, const ManipWorld& w) {
     std::vector<sim::Pose> path;
-    for (const auto& p : ring.path) path.push_back(w.cardPose() * p);
+    for (const auto& p : cardPath) path.push_back(w.cardPose() * p);
     res.plan.startRing = path.front();
     res.plan.goalRing = path.back();
     res.plan.joints = w.robot().planJointNames();
@@ -93,6 +98,30 @@ struct SolveRun {
     return res;
   }
 
+  // The plan's stretch on the start's support: the samples from the start whose ring is one of
+  // the lift's poses; and the goal's drop.
+  void markSupportContacts(const std::vector<sim::Pose>& path, const SupportSegments& seg, const RestingEnd& start,
+                           const RestingEnd& goal, const ManipWorld& w) {
+    plan::Plan& p = res.plan;
+    auto onto = [&](const plan::Sample& smp, int from, int to) {
+      for (int k = from; k <= to; ++k) {
+        const sim::Pose& q = path[static_cast<size_t>(k)];
+        if ((smp.ring.p - q.p).norm() < 1e-7 && sim::angleBetween(smp.ring.q, q.q) < 1e-6) return true;
+      }
+      return false;
+    };
+    const int n = static_cast<int>(p.samples.size());
+    if (seg.liftEnd >= 0) {
+      int to = 0;
+      while (to + 1 < n && onto(p.samples[static_cast<size_t>(to + 1)], 0, seg.liftEnd)) ++to;
+      p.supportContacts.push_back({"lift", start.support, 0, to, seg.liftDepth, w.cardPose() * start.settled,
+                                   w.cardPose() * start.free});
+    }
+    if (goal.resting)
+      p.supportContacts.push_back({"drop", goal.support, n - 1, n - 1, 0.0, w.cardPose() * goal.settled,
+                                   w.cardPose() * goal.free});
+  }
+
   // The seconds one more collision check of every sample takes (full scene at the follow
   // clearance, the holding grippers allowed on the ring): the plan's own check cost, which
   // total / recheck compares a solve with on any machine. Not part of `total`.
@@ -115,10 +144,11 @@ struct SolveRun {
 
 // Level 2 on the world path from `search`'s start (run or resume), then the simplification.
 template <class Start>
-SolveResult levelTwo(SolveRun& run, const Scenario& s, const ManipWorld& w, const RingQueryResult& ring,
-                     const SolveOptions& o, const plan::Hold& initial, const Start& start) {
-  const std::vector<sim::Pose> path = run.worldPath(ring, w);
-  Search search(w, path, o, run.ptc, run.res.report);
+SolveResult levelTwo(SolveRun& run, const Scenario& s, const ManipWorld& w, const std::vector<sim::Pose>& cardPath,
+                     const SolveOptions& o, const plan::Hold& initial, const Start& start,
+                     const SupportSegments& supports = {}) {
+  const std::vector<sim::Pose> path = run.worldPath(cardPath, w);
+  Search search(w, path, o, run.ptc, run.res.report, supports);
   SearchFailure why;
   std::optional<Track> track = start(search, why);
   if (!track) return run.fail(why.why, why.phase);
@@ -129,9 +159,80 @@ SolveResult levelTwo(SolveRun& run, const Scenario& s, const ManipWorld& w, cons
   return run.succeed(*track, w, s, initial);
 }
 
+nlohmann::json endJson(const RestingEnd& e, const ManipWorld& w) {
+  return {{"support", e.support},
+          {"given", (w.cardPose() * e.given).toArray7()},
+          {"settled", (w.cardPose() * e.settled).toArray7()},
+          {"settled_card_frame", e.settled.toArray7()},
+          {"free", (w.cardPose() * e.free).toArray7()},
+          {"drop_m", e.drop},
+          {"moved_m", e.moved},
+          {"turned_rad", e.turned},
+          {"rest_time_s", e.restTime},
+          {"speed_m_s", e.speed},
+          {"depth_m", e.depth},
+          {"lift_m", e.lift},
+          {"touching", e.touching}};
+}
+
+// A scenario with a resting end (docs/physics.md, "Supports"): physics places the ring at each
+// resting end, level 1 plans between the nearest free poses, the path gets a straight lift from
+// the settled start (where the ring may touch its support, SupportSegments) and ends at the free
+// pose above the settled goal, where the last release lets physics put the ring down (a
+// set-down by the arm was measured: at FlipReinsert's settled goal every back-off line of the
+// releasing gripper is blocked by the card).
+SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
+  auto context = std::make_shared<SolveContext>(s);
+  SolveRun run(s, o, context);
+  // The scene first (the settle runs on it), saved as DIR/scene.xml right after it is compiled.
+  const std::shared_ptr<const ManipWorld> w = context->manipWorld(nullptr, o.savedSceneXml);
+  const std::vector<double> robot = robotStartState(*w, w->cardPose() * s.ringStart);
+  RestingEnd start, goal;
+  if (s.startSupport == plan::Support::Resting) start = settleRing(*w, robot, s.ringStart, s.path, "ring.start");
+  if (s.goalSupport == plan::Support::Resting) goal = settleRing(*w, robot, s.ringGoal, s.path, "ring.goal");
+  // Level 1 sees a support of the scene that an end rests on (the card is in its model already).
+  for (const RestingEnd* e : {&start, &goal})
+    if (e->support.find("table") != std::string::npos) {
+      context->addObjectExtras(staticBodyXml(*w, "table"));
+      break;
+    }
+  const std::shared_ptr<const RingWorld> rw = context->ringWorld(nullptr);
+  if (start.resting) findFreePose(start, *rw, *w, robot, s.path, "ring.start");
+  if (goal.resting) findFreePose(goal, *rw, *w, robot, s.path, "ring.goal");
+  Scenario ends = s;
+  if (start.resting) ends.ringStart = start.free;
+  if (goal.resting) ends.ringGoal = goal.free;
+  checkScenarioPoses(ends, *rw);
+  RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
+  if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
+  // The path: lift + level 1 + set-down, each joined at its free pose.
+  std::vector<sim::Pose> path;
+  SupportSegments seg;
+  if (start.resting) {
+    path = straightLine(start.settled, start.free, s.resolution, rw->ringRadius());
+    path.pop_back();
+    seg.liftDepth = start.depth + support_tuning::kSupportDepthSlack;
+  }
+  path.insert(path.end(), ring.path.begin(), ring.path.end());
+  if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
+  nlohmann::json supports = nlohmann::json::object();
+  if (start.resting) supports["start"] = endJson(start, *w);
+  if (goal.resting) supports["goal"] = endJson(goal, *w);
+  run.res.report.supports = supports;
+  SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
+                           [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
+  if (r.success()) {
+    run.res = std::move(r);
+    run.markSupportContacts(run.worldPath(path, *w), seg, start, goal, *w);
+    return run.res;
+  }
+  return r;
+}
+
 }  // namespace
 
 SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
+  if (s.startSupport == plan::Support::Resting || s.goalSupport == plan::Support::Resting) return solveResting(s, o);
   auto context = std::make_shared<SolveContext>(s);
   SolveRun run(s, o, context);
   RingQueryResult ring;
@@ -139,7 +240,7 @@ SolveResult solveTwoLevel(const Scenario& s, const SolveOptions& o) {
   const auto tw = Clock::now();
   const std::shared_ptr<const ManipWorld> w = context->manipWorld(nullptr, o.savedSceneXml);
   run.res.report.time.setup += since(tw);
-  return levelTwo(run, s, *w, ring, o, plan::Hold{},
+  return levelTwo(run, s, *w, ring.path, o, plan::Hold{},
                   [](Search& search, SearchFailure& why) { return search.run(why); });
 }
 
@@ -155,7 +256,7 @@ SolveResult solveFromState(SolveContext& ctx, const sim::Pose& card, const Resum
   const sim::Pose ringNow = w->puzzle().ringPose(st.qpos);
   RingQueryResult ring;
   if (!run.ringPath(ctx, &card, o, w->cardPose().inverse() * ringNow, false, ring)) return run.res;
-  return levelTwo(run, s, *w, ring, o, st.hold,
+  return levelTwo(run, s, *w, ring.path, o, st.hold,
                   [&st](Search& search, SearchFailure& why) { return search.resume(st, why); });
 }
 

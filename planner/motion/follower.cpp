@@ -18,12 +18,12 @@ bool graspIk(const ManipWorld& w, mjData* d, Arm arm, const Grasp& g, const sim:
 }
 
 FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp& g, const std::vector<sim::Pose>& path,
-                        int from, int to, std::vector<double> state) {
+                        int from, int to, std::vector<double> state, const SupportSegments& supports) {
   const mjModel* m = w.model();
   const ArmInfo& arm = w.robot().arm(holder);
   FollowResult r;
   w.setRing(state, path[from]);
-  if (const auto c = w.checkFollow(state, holder); !c.valid) {
+  if (const auto c = w.checkFollow(state, holder, false, supports.depthAt(from)); !c.valid) {
     r.stop = "grasp configuration collides: " + w.describeFollow(c);
     return r;
   }
@@ -55,7 +55,7 @@ FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp&
     }
     w.robot().setArm(state, holder, q);
     w.setRing(state, path[i]);
-    if (const auto c = w.checkFollow(state, holder); !c.valid) {
+    if (const auto c = w.checkFollow(state, holder, false, supports.depthAt(i)); !c.valid) {
       r.stop = "collision: " + w.describeFollow(c);
       return r;
     }

@@ -27,8 +27,10 @@ struct FollowResult {
 
 // `state` is the full qpos at path[from] with the holder arm already at its grasp configuration
 // (its fingers closed) and the other arm where it will stay. Follows up to index `to` (inclusive).
+// `supports`: where on the path the ring may touch its supports (a lift, a set-down).
 FollowResult followPath(const ManipWorld& w, mjData* d, Arm holder, const Grasp& g,
-                        const std::vector<sim::Pose>& path, int from, int to, std::vector<double> state);
+                        const std::vector<sim::Pose>& path, int from, int to, std::vector<double> state,
+                        const SupportSegments& supports = {});
 
 // IK for grasp `g` on the ring at `ring` (world), seeded from the arm's values in `state`.
 // On success writes the arm configuration into `state` and returns true.

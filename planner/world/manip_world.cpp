@@ -34,11 +34,26 @@ ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* 
   transit_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{0.0, kTransitClearance});
   contact_ = std::make_unique<sim::CollisionChecker>(checkModel.get(), sim::CheckerOptions{kFingerContactTolerance, 0.0});
   const std::vector<int> ring{puzzle_.ringBody};
-  for (int h = 0; h < 4; ++h) {
-    sim::ContactAllowance a(model_.get());
-    if (h == 0 || h == 2) a.allow(robot_->arm(Arm::Right).gripperBodies, ring);
-    if (h == 1 || h == 2) a.allow(robot_->arm(Arm::Left).gripperBodies, ring);
-    followAllow_.push_back(std::move(a));
+  supportBodies_ = sim::subtreeBodies(model_.get(), puzzle_.cardBody);
+  if (const int table = mj_name2id(model_.get(), mjOBJ_BODY, "table"); table >= 0)
+    for (int b : sim::subtreeBodies(model_.get(), table)) supportBodies_.push_back(b);
+  for (bool onSupport : {false, true})
+    for (int h = 0; h < 4; ++h) {
+      sim::ContactAllowance a(model_.get());
+      if (h == 0 || h == 2) a.allow(robot_->arm(Arm::Right).gripperBodies, ring);
+      if (h == 1 || h == 2) a.allow(robot_->arm(Arm::Left).gripperBodies, ring);
+      if (onSupport) a.allow(supportBodies_, ring);
+      (onSupport ? followOnSupportAllow_ : followAllow_).push_back(std::move(a));
+    }
+  {
+    std::vector<int> notRing, notSupport;
+    for (int b = 0; b < model_->nbody; ++b) {
+      if (b != puzzle_.ringBody) notRing.push_back(b);
+      if (std::find(supportBodies_.begin(), supportBodies_.end(), b) == supportBodies_.end()) notSupport.push_back(b);
+    }
+    supportOnly_ = std::make_unique<sim::ContactAllowance>(model_.get());
+    supportOnly_->allow(notRing, notRing);
+    supportOnly_->allow(ring, notSupport);
   }
   for (Arm side : {Arm::Right, Arm::Left}) {
     const auto& moving = robot_->arm(side).armBodies;
@@ -54,9 +69,17 @@ ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* 
   }
 }
 
-sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool both) const {
+sim::CheckResult ManipWorld::checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool both,
+                                         double supportDepth) const {
   const int h = both ? 2 : holder ? plan::index(*holder) : 3;
-  return follow_->check(qpos, &followAllow_[h]);
+  if (supportDepth < 0) return follow_->check(qpos, &followAllow_[h]);
+  const sim::CheckResult rest = follow_->check(qpos, &followOnSupportAllow_[h]);
+  if (!rest.valid) return rest;
+  // The ring on its support: contacts deeper than contact_'s tolerance are offending there; they
+  // pass up to the segment's bound.
+  sim::CheckResult onSupport = contact_->check(qpos, supportOnly_.get());
+  if (onSupport.valid || onSupport.depth <= supportDepth) return rest;
+  return onSupport;
 }
 
 sim::CheckResult ManipWorld::checkTransit(const std::vector<double>& qpos, Arm moving, bool touchRing, bool fine) const {

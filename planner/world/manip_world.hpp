@@ -27,6 +27,17 @@ inline constexpr double kFingerContactTolerance = 0.00025;
 // several arrays of every mjData, efc_AR quadratically.
 inline constexpr int kCheckerNjmax = 1;
 
+// A resting start's lift on a level-2 path (docs/physics.md, "Supports"): path[0 .. liftEnd],
+// from where physics settled the ring to the nearest free pose. There, and only there, the ring
+// may touch its supports (the card, the table) up to `liftDepth`; everywhere else the follow
+// check is the usual one. Default: no lift.
+struct SupportSegments {
+  int liftEnd = -1;
+  double liftDepth = 0;  // m
+  // The ring-support depth allowed at path step k; < 0: none (the usual clearance).
+  double depthAt(int k) const { return k <= liftEnd ? liftDepth : -1; }
+};
+
 class ManipWorld {
  public:
   // Takes the scenario's compiled scene (planner/scene_models.hpp; obstacles in it) and puts the
@@ -46,7 +57,12 @@ class ManipWorld {
   sim::DataPtr scratchData() const { return sim::makeData(follow_->model()); }
 
   // Follow checks: everything at 0.5 mm clearance except the holding gripper(s) and the ring.
-  sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool bothHold = false) const;
+  // `supportDepth` >= 0 (a support segment, SupportSegments::depthAt): the ring may touch its
+  // supports (supportBodies()) up to that depth (m); every other pair is checked as always.
+  sim::CheckResult checkFollow(const std::vector<double>& qpos, std::optional<Arm> holder, bool bothHold = false,
+                               double supportDepth = -1) const;
+  // The bodies a resting ring may lie on: the card and the scene's `table` (when it has one).
+  const std::vector<int>& supportBodies() const { return supportBodies_; }
   // Free motion of `moving`: only pairs involving its arm bodies count (the rest is static and was
   // checked when it got there), at 3 mm clearance; `touchRing` lets its gripper touch the ring.
   // `fine`: 0.5 mm clearance, for tool-frame lines stepped 0.5 mm (approach / back-off), where
@@ -73,6 +89,11 @@ class ManipWorld {
   std::unique_ptr<sim::CollisionChecker> follow_, transit_, contact_;
   // [holder: 0 right, 1 left, 2 both, 3 none]
   std::vector<sim::ContactAllowance> followAllow_;
+  // The same with the ring on its supports allowed; and everything allowed but ring-support
+  // (to measure that contact's depth with contact_).
+  std::vector<sim::ContactAllowance> followOnSupportAllow_;
+  std::unique_ptr<sim::ContactAllowance> supportOnly_;
+  std::vector<int> supportBodies_;
   // [moving side][touch ring]
   std::vector<sim::ContactAllowance> transitAllow_;
 };

@@ -1,0 +1,236 @@
+#include "planner/manipulation/supports.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "sim/error.hpp"
+
+namespace tangle::planner {
+
+using namespace support_tuning;
+
+namespace {
+
+std::string mm(double m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f mm", m * 1e3);
+  return b;
+}
+
+bool isSupport(const ManipWorld& w, int body) {
+  const auto& s = w.supportBodies();
+  return std::find(s.begin(), s.end(), body) != s.end();
+}
+
+}  // namespace
+
+std::vector<double> robotStartState(const ManipWorld& w, const sim::Pose& ringWorld) {
+  std::vector<double> state = w.homeQpos();
+  for (Arm s : {Arm::Right, Arm::Left}) {
+    w.robot().setArm(state, s, w.robot().keyArm("side", s));
+    w.robot().setFingers(state, s, Robot::kFingerOpen);
+  }
+  w.setRing(state, ringWorld);
+  return state;
+}
+
+RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart, const sim::Pose& given,
+                      const std::string& where, const std::string& field) {
+  // A copy of the plan's own model (contacts, solver, timestep as the execution has them), with
+  // no equality on: no fixture, no grasp weld.
+  sim::ModelPtr mp = sim::copyModel(w.model());
+  mjModel* m = mp.get();
+  for (int e = 0; e < m->neq; ++e) m->eq_active[e] = 0;
+  sim::DataPtr dp = sim::makeData(m);
+  mjData* d = dp.get();
+  const sim::Puzzle& pz = w.puzzle();
+  const int ringDof = m->jnt_dofadr[pz.ringJoint];
+  std::vector<double> state = robotStart;
+  pz.setRingPose(state, w.cardPose() * given);
+  mju_copy(d->qpos, state.data(), m->nq);
+  mju_zero(d->qvel, m->nv);
+  // The robot is held where it starts: every step its joints are put back (the ring never
+  // touches it, or the settle fails below).
+  RestingEnd r;
+  r.resting = true;
+  r.given = given;
+  double slowSince = -1;
+  while (d->time < kMaxSettleTime) {
+    mj_step(m, d);
+    for (int i = 0; i < m->nq; ++i)
+      if (i < pz.ringQposAdr || i >= pz.ringQposAdr + 7) d->qpos[i] = state[static_cast<size_t>(i)];
+    for (int i = 0; i < m->nv; ++i)
+      if (i < ringDof || i >= ringDof + 6) d->qvel[i] = 0;
+    const double v = mju_norm3(d->qvel + ringDof), s = mju_norm3(d->qvel + ringDof + 3);
+    if (!std::isfinite(v) || !std::isfinite(s)) throw InputError(where, field, "the ring's settle diverged in physics");
+    if (v < kRestSpeed && s < kRestSpin) {
+      if (slowSince < 0) slowSince = d->time;
+      if (d->time - slowSince >= kRestFor) break;
+    } else {
+      slowSince = -1;
+    }
+    if (d->qpos[pz.ringQposAdr + 2] < 0.05) break;  // on the floor already
+  }
+  mj_forward(m, d);
+  std::vector<double> q(d->qpos, d->qpos + m->nq);
+  const sim::Pose settledWorld = pz.ringPose(q);
+  const sim::Pose givenWorld = w.cardPose() * given;
+  r.settled = w.cardPose().inverse() * settledWorld;
+  r.drop = givenWorld.p.z() - settledWorld.p.z();
+  r.moved = (settledWorld.p - givenWorld.p).norm();
+  r.turned = sim::angleBetween(settledWorld.q, givenWorld.q);
+  r.restTime = slowSince < 0 ? d->time : slowSince;
+  r.speed = mju_norm3(d->qvel + ringDof);
+  r.spin = mju_norm3(d->qvel + ringDof + 3);
+  std::set<std::string> touching, bodies;
+  bool floor = false, robot = false;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.dist > 0) continue;
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    if (b1 != pz.ringBody && b2 != pz.ringBody) continue;
+    const int other = b1 == pz.ringBody ? con.geom2 : con.geom1;
+    const int ob = m->geom_bodyid[other];
+    if (isSupport(w, ob)) {
+      const char* gn = mj_id2name(m, mjOBJ_GEOM, other);
+      touching.insert(gn ? gn : std::to_string(other));
+      int top = ob;
+      while (m->body_parentid[top] > 0) top = m->body_parentid[top];
+      bodies.insert(mj_id2name(m, mjOBJ_BODY, top) ? mj_id2name(m, mjOBJ_BODY, top) : "?");
+      r.depth = std::max(r.depth, -con.dist);
+    } else if (ob == 0) {
+      floor = true;
+    } else {
+      robot = true;
+    }
+  }
+  r.touching.assign(touching.begin(), touching.end());
+  for (const auto& b : bodies) r.support += (r.support.empty() ? "" : "+") + b;
+  const std::string pose = "released at " + field + " the ring ";
+  if (floor || settledWorld.p.z() < 0.05)
+    throw InputError(where, field, "nothing under it to rest on: falls " + mm(r.drop) + " onto the floor");
+  if (robot) throw InputError(where, field, pose + "comes to lie on the robot, not on the card or the table");
+  if (slowSince < 0 || d->time - slowSince < kRestFor - 1e-9) {
+    char b[96];
+    std::snprintf(b, sizeof b, "does not come to rest within %.1f s (%.1f mm/s at the end)", kMaxSettleTime, r.speed * 1e3);
+    throw InputError(where, field, pose + b);
+  }
+  if (r.moved > kMaxSettleTravel)
+    throw InputError(where, field, pose + "moves " + mm(r.moved) + " before it rests (more than " + mm(kMaxSettleTravel) +
+                                       "): nothing close under it to rest on");
+  if (touching.empty()) throw InputError(where, field, pose + "rests on nothing (no contact with the card or the table)");
+  return r;
+}
+
+std::vector<sim::Pose> straightLine(const sim::Pose& a, const sim::Pose& b, double step, double radius) {
+  const double len = (b.p - a.p).norm() + radius * sim::angleBetween(a.q, b.q);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / step - 1e-9)));
+  std::vector<sim::Pose> out;
+  for (int k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    out.push_back({a.p + t * (b.p - a.p), a.q.slerp(t, b.q).normalized()});
+  }
+  out.push_back(b);
+  return out;
+}
+
+void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart,
+                  const std::string& where, const std::string& field) {
+  // Card frame: +y up (off the rim), then up and off the card's faces, then the faces, then sideways.
+  const double s = std::sqrt(0.5);
+  const Eigen::Vector3d dirs[] = {{0, 1, 0}, {0, s, s}, {0, s, -s}, {0, 0, 1}, {0, 0, -1},
+                                  {s, s, 0}, {-s, s, 0}, {1, 0, 0}, {-1, 0, 0}};
+  std::vector<double> q = robotStart;
+  const Eigen::Vector3d up = w.cardPose().q.inverse() * Eigen::Vector3d(0, 0, 1);  // world up in the card frame
+  const double depth = end.depth + kSupportDepthSlack;
+  auto clearForPlanning = [&](const sim::Pose& p) {
+    if (!ring.isValid(p)) return false;
+    w.setRing(q, w.cardPose() * p);
+    return w.checkFollow(q, std::nullopt).valid;
+  };
+  const double radius = ring.ringRadius();
+  auto liftKeepsRule = [&](const sim::Pose& to) {
+    for (const sim::Pose& p : straightLine(end.settled, to, kLiftStep, radius)) {
+      w.setRing(q, w.cardPose() * p);
+      if (!w.checkFollow(q, std::nullopt, false, depth).valid) return false;
+    }
+    return true;
+  };
+  if (std::getenv("TANGLE_DEBUG")) {
+    const auto c = ring.check(end.settled);
+    std::fprintf(stderr, "free pose for %s: settled %s\n", field.c_str(), c.valid ? "clear" : ring.describe(c).c_str());
+    for (const Eigen::Vector3d& dir : dirs)
+      for (int k = 1; k <= 80; ++k) {
+        const sim::Pose p{end.settled.p + (k * kLiftStep) * dir, end.settled.q};
+        const auto cc = ring.check(p);
+        if (k % 10 == 0 || cc.valid) std::fprintf(stderr, "  dir %+.2f %+.2f %+.2f at %.1f mm: %s\n", dir.x(), dir.y(), dir.z(), k * kLiftStep * 1e3, cc.valid ? "clear" : ring.describe(cc).c_str());
+        if (cc.valid) break;
+      }
+  }
+  const int steps = static_cast<int>(std::lround(kMaxLift / kLiftStep));
+  for (int k = 1; k <= steps; ++k)
+    for (const Eigen::Vector3d& dir : dirs) {
+      if (dir.dot(up) < -1e-9) continue;  // never down into what carries it
+      const sim::Pose p{end.settled.p + (k * kLiftStep) * dir, end.settled.q};
+      if (clearForPlanning(p) && liftKeepsRule(p)) {
+        end.free = p;
+        end.lift = k * kLiftStep;
+        return;
+      }
+    }
+  // Where it turned as it settled (CenterHook's start turns 1.13 rad about the bridge), no
+  // translation may clear it: back along the straight line to the scenario's pose (which has
+  // the clearance), the first pose of it that is free.
+  const double back = (end.given.p - end.settled.p).norm() + radius * sim::angleBetween(end.settled.q, end.given.q);
+  const int n = std::max(1, static_cast<int>(std::ceil(back / kLiftStep)));
+  for (int k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    const sim::Pose p{end.settled.p + t * (end.given.p - end.settled.p), end.settled.q.slerp(t, end.given.q).normalized()};
+    if (clearForPlanning(p) && liftKeepsRule(p)) {
+      end.free = p;
+      end.lift = t * back;
+      return;
+    }
+  }
+  throw InputError(where, field, "the ring rests where neither a translation up to " + mm(kMaxLift) +
+                                     " nor the way back to the given pose gives it the planner's clearance (0.5 mm) "
+                                     "keeping to its support");
+}
+
+}  // namespace tangle::planner
+
+namespace tangle::planner {
+
+std::string staticBodyXml(const ManipWorld& w, const std::string& body) {
+  const mjModel* m = w.model();
+  const int root = mj_name2id(m, mjOBJ_BODY, body.c_str());
+  if (root < 0) return "";
+  sim::DataPtr d = w.scratchData();
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  mj_kinematics(m, d.get());
+  std::ostringstream out;
+  out.precision(17);
+  for (int b : sim::subtreeBodies(m, root))
+    for (int g = m->body_geomadr[b]; g >= 0 && g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) {
+      const char* type = m->geom_type[g] == mjGEOM_BOX ? "box" : m->geom_type[g] == mjGEOM_CAPSULE ? "capsule"
+                         : m->geom_type[g] == mjGEOM_CYLINDER ? "cylinder" : m->geom_type[g] == mjGEOM_SPHERE ? "sphere" : nullptr;
+      if (!type || !(m->geom_contype[g] || m->geom_conaffinity[g])) continue;
+      const int nsize = m->geom_type[g] == mjGEOM_BOX ? 3 : m->geom_type[g] == mjGEOM_SPHERE ? 1 : 2;
+      mjtNum q[4];
+      mju_mat2Quat(q, d->geom_xmat + 9 * g);
+      const mjtNum* p = d->geom_xpos + 3 * g;
+      const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
+      const std::string name = "obstacle_support_" + (gn ? std::string(gn) : std::to_string(g));
+      out << "    <body name=\"" << name << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\"" << q[0] << " "
+          << q[1] << " " << q[2] << " " << q[3] << "\">\n      <geom name=\"" << name << "\" type=\"" << type << "\" size=\"";
+      for (int k = 0; k < nsize; ++k) out << (k ? " " : "") << m->geom_size[3 * g + k];
+      out << "\" contype=\"1\" conaffinity=\"1\"/>\n    </body>\n";
+    }
+  return out.str();
+}
+
+}  // namespace tangle::planner

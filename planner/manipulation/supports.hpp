@@ -1,0 +1,73 @@
+#pragma once
+// Real supports (issue 13 item 3, docs/physics.md "Supports"): a resting end of a scenario is
+// first placed by physics (the settle), then the solve plans from / to the nearest pose with the
+// planner's clearance (the free pose) and joins the two with a straight lift / set-down on which
+// the ring may touch its support.
+#include <string>
+#include <vector>
+
+#include "planner/object/ring_world.hpp"
+#include "planner/world/manip_world.hpp"
+#include "sim/pose.hpp"
+
+namespace tangle::planner {
+
+// Tuning of the settle and the free-pose search (measurements in docs/physics.md).
+namespace support_tuning {
+inline constexpr double kRestSpeed = 0.001;   // m/s: at rest below this ...
+inline constexpr double kRestSpin = 0.01;     // rad/s ... and this
+inline constexpr double kRestFor = 0.2;       // s, both held this long
+inline constexpr double kMaxSettleTime = 3.0; // s simulated at most
+// The ring's centre may move this far while it settles (TakeOut's hooked start swings about the
+// rim and moves 84.9 mm; a fall off a support moves farther or reaches the floor).
+inline constexpr double kMaxSettleTravel = 0.10;
+// The free pose: translations of the settled pose in these steps up to kMaxLift.
+inline constexpr double kLiftStep = 0.0005;
+inline constexpr double kMaxLift = 0.04;
+// A lift / set-down lets the ring touch its support this much deeper than it rests.
+inline constexpr double kSupportDepthSlack = 0.00025;
+}  // namespace support_tuning
+
+// One end of the ring's path on a resting support. Poses in the card frame.
+struct RestingEnd {
+  bool resting = false;
+  sim::Pose given, settled, free;
+  double drop = 0, moved = 0, turned = 0;  // m (world z), m, rad: settled against given
+  double restTime = 0;                     // s simulated until at rest
+  double speed = 0, spin = 0;              // at the end of the settle
+  double depth = 0;                        // deepest ring-support contact at rest (m)
+  double lift = 0;                         // |free - settled| (m)
+  std::vector<std::string> touching;       // geoms of the support the settled ring touches
+  std::string support;                     // the support's body name ("card", "table")
+};
+
+// Physics places the ring: the scene model of `w` (the plan's and the execution's), the robot at
+// its start pose and held there, the ring free (no fixture), stepped from `given` (card frame)
+// until at rest. Throws InputError(scenarioPath, field, ...) when it does not rest on a support
+// (falls onto the floor, moves too far, touches the robot, never comes to rest).
+RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart, const sim::Pose& given,
+                      const std::string& scenarioPath, const std::string& field);
+
+// The nearest pose with the planner's clearance (level 1's world and level 2's follow check with
+// the robot at `robotStart`), translating the settled pose along the card's +y, then other
+// directions, in kLiftStep up to kMaxLift (else back along the line to the given pose), whose
+// straight line from the settled pose keeps the lift's rule; fills end.free and end.lift (m of
+// ring-point travel). Throws InputError(scenarioPath, field, ...) when none.
+void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart,
+                  const std::string& scenarioPath, const std::string& field);
+
+// The straight line from `a` to `b` (position linear, orientation slerp) in steps of at most
+// `step` of ring-point travel (|dp| + radius * angle), both ends included.
+std::vector<sim::Pose> straightLine(const sim::Pose& a, const sim::Pose& b, double step, double radius);
+
+// The robot's start state (arms at `side`, fingers open) with the ring at `ringWorld`: what
+// level 2 starts from (Search::run) and the settle holds.
+std::vector<double> robotStartState(const ManipWorld& w, const sim::Pose& ringWorld);
+
+}  // namespace tangle::planner
+
+namespace tangle::planner {
+// The geoms of the scene's static body `body` (and its subtree) as MJCF world bodies for level
+// 1's object model (obstacle_support_<geom>), at their world poses in `w`'s scene.
+std::string staticBodyXml(const ManipWorld& w, const std::string& body);
+}  // namespace tangle::planner
