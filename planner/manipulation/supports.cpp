@@ -113,15 +113,16 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   const std::string pose = "released at " + field + " the ring ";
   if (floor || settledWorld.p.z() < 0.05)
     throw InputError(where, field, "nothing under it to rest on: falls " + mm(r.drop) + " onto the floor");
+  if (r.moved > kMaxSettleTravel)
+    throw InputError(where, field, "nothing close under it to rest on: falls " + mm(r.drop) + " (moves " + mm(r.moved) +
+                                       ", more than " + mm(kMaxSettleTravel) + ")" +
+                                       (robot ? " onto the robot" : touching.empty() ? "" : " onto " + *touching.begin()));
   if (robot) throw InputError(where, field, pose + "comes to lie on the robot, not on the card or the table");
   if (slowSince < 0 || d->time - slowSince < kRestFor - 1e-9) {
     char b[96];
     std::snprintf(b, sizeof b, "does not come to rest within %.1f s (%.1f mm/s at the end)", kMaxSettleTime, r.speed * 1e3);
     throw InputError(where, field, pose + b);
   }
-  if (r.moved > kMaxSettleTravel)
-    throw InputError(where, field, pose + "moves " + mm(r.moved) + " before it rests (more than " + mm(kMaxSettleTravel) +
-                                       "): nothing close under it to rest on");
   if (touching.empty()) throw InputError(where, field, pose + "rests on nothing (no contact with the card or the table)");
   return r;
 }

@@ -1,0 +1,136 @@
+// Real supports (issue 13 item 3, docs/physics.md "Supports"): a resting end is settled by
+// physics before planning, the plan lifts the ring off its settled start and lets it down above
+// its settled goal. Each plan is re-checked by the test-side validator (tests/plan_validator.hpp)
+// at zero tolerance, so the ring-support contact of the lift passes only under the lift's own
+// declared rule, and played in physics by `tangle solve --execute`.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/plan_validator.hpp"
+#include "tests/test_util.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string src(const std::string& rel) { return std::string(TANGLE_SOURCE_DIR) + "/" + rel; }
+
+fs::path tmpDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tangle_supports_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// Exit code of `tangle solve SCENARIO ARGS --out OUT`; its output in `log`.
+int solve(const std::string& scenario, const std::string& args, const fs::path& out, std::string& log) {
+  const std::string logFile = out.string() + ".log";
+  const std::string cmd = std::string(TANGLE_BINARY) + " solve " + scenario + " " + args + " --out " + out.string() +
+                          " > " + logFile + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream f(logFile);
+  log.assign((std::istreambuf_iterator<char>(f)), {});
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+json readJson(const fs::path& p) { return json::parse(std::ifstream(p)); }
+
+Eigen::Vector3d pos(const json& a) { return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()}; }
+
+bool takeoutTopology(int a0, int b0, int a1, int b1) { return testutil::topologyOf("takeout", a0, b0, a1, b1); }
+
+}  // namespace
+
+TEST(Supports, ASettledHookedStartIsPlannedFromAndExecuted) {
+  const fs::path out = tmpDir("start");
+  std::string log;
+  ASSERT_EQ(solve(src("scenarios/takeout.yaml"), "--seed 1 --support real,fixture --execute", out, log), 0) << log;
+  const json plan = readJson(out / "plan.json"), report = readJson(out / "report.json");
+  const json exe = readJson(out / "execution.json");
+  // Physics put the ring on the rim: far below the scenario's pose, and the plan starts there.
+  const json& st = report.at("supports").at("start");
+  EXPECT_GT(st.at("drop_m").get<double>(), 0.03);
+  EXPECT_EQ(st.at("support"), "card");
+  EXPECT_LT((pos(plan.at("start_ring")) - pos(st.at("settled"))).norm(), 1e-9);
+  EXPECT_EQ(plan.at("start_support"), "resting");
+  ASSERT_EQ(plan.at("support_contacts").size(), 1u);
+  const json& lift = plan["support_contacts"][0];
+  EXPECT_EQ(lift.at("segment"), "lift");
+  EXPECT_GT(lift.at("to").get<int>(), 0);
+  // The validator at zero tolerance: the lift's contact is allowed only by its declared rule.
+  const auto r = plancheck::validate(out.string(), takeoutTopology, 0.0);
+  EXPECT_TRUE(r.ok) << r.summary();
+  json stripped = plan;
+  stripped.erase("support_contacts");
+  std::ofstream(out / "plan.json") << stripped.dump();
+  const auto without = plancheck::validate(out.string(), takeoutTopology, 0.0);
+  EXPECT_FALSE(without.ok) << "the settled start touches the card; without the lift rule that must fail";
+  // Physics: the run passes, the ring started on the card with no fixture.
+  EXPECT_TRUE(exe.at("passed").get<bool>()) << exe.at("reasons").dump();
+  EXPECT_EQ(exe["support"]["start"]["planned"], "resting");
+  EXPECT_FALSE(exe["support"]["start"]["fixture"].get<bool>());
+  EXPECT_EQ(exe["support"]["start"]["touching"], json::array({"card"}));
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+TEST(Supports, AFreeGoalEndsRestingOnTheSurface) {
+  const fs::path out = tmpDir("table");
+  std::string log;
+  ASSERT_EQ(solve(src("scenarios/takeout-table.yaml"), "--seed 1 --execute", out, log), 0) << log;
+  const json plan = readJson(out / "plan.json"), exe = readJson(out / "execution.json");
+  const auto r = plancheck::validate(out.string(), takeoutTopology, 0.0);
+  EXPECT_TRUE(r.ok) << r.summary();
+  const json& drop = plan.at("support_contacts").back();
+  EXPECT_EQ(drop.at("segment"), "drop");
+  EXPECT_EQ(drop.at("support"), "table");
+  EXPECT_TRUE(exe.at("passed").get<bool>()) << exe.at("reasons").dump();
+  // At rest on the table, where physics settled it at planning time.
+  EXPECT_EQ(exe["support"]["goal"]["planned"], "resting");
+  EXPECT_FALSE(exe["support"]["goal"]["fixture"].get<bool>());
+  EXPECT_EQ(exe["support"]["goal"]["touching"], json::array({"table"}));
+  const json& fin = exe.at("final_ring");
+  EXPECT_LT(fin.at("speed_m_s").get<double>(), 0.001);
+  EXPECT_LT((pos(fin.at("pose")) - pos(drop.at("settled"))).norm(), 0.005);
+  EXPECT_LT((pos(fin.at("goal")) - pos(drop.at("settled"))).norm(), 1e-9);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+TEST(Supports, NothingUnderTheGoalIsAnInputError) {
+  const fs::path out = tmpDir("floor");
+  std::string log;
+  EXPECT_EQ(solve(src("scenarios/takeout.yaml"), "--support real", out, log), 2) << log;
+  EXPECT_NE(log.find("ring.goal"), std::string::npos) << log;
+  EXPECT_NE(log.find("under it to rest on: falls"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_EQ(solve(src("scenarios/takeout.yaml"), "--support floating", out, log), 2) << log;
+  EXPECT_NE(log.find("--support"), std::string::npos) << log;
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+TEST(Supports, ScenarioSupportWordIsChecked) {
+  const fs::path dir = tmpDir("yaml");
+  fs::create_directories(dir);
+  std::ifstream in(src("scenarios/takeout.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string key = "  start_support: fixture\n";
+  text.replace(text.find(key), key.size(), "  support: hovering\n");
+  for (const char* rel : {"../models/", "roadmaps/"})
+    for (size_t at = text.find(rel); at != std::string::npos; at = text.find(rel, at + 1)) {
+      const std::string abs = src(std::string("scenarios/") + rel);
+      text.replace(at, std::string(rel).size(), abs);
+      at += abs.size();
+    }
+  std::ofstream(dir / "bad.yaml") << text;
+  std::string log;
+  EXPECT_EQ(solve((dir / "bad.yaml").string(), "", dir / "out", log), 2) << log;
+  EXPECT_NE(log.find("ring.support"), std::string::npos) << log;
+  EXPECT_NE(log.find("hovering"), std::string::npos) << log;
+  fs::remove_all(dir);
+}
