@@ -59,6 +59,14 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   r.resting = true;
   r.given = given;
   double slowSince = -1;
+  const double radius = pz.ring.centreRadius + pz.ring.tubeRadius;
+  auto record = [&] {
+    std::vector<double> q(d->qpos, d->qpos + m->nq);
+    const sim::Pose p = w.cardPose().inverse() * pz.ringPose(q);
+    if (r.fall.empty() || (p.p - r.fall.back().p).norm() + radius * sim::angleBetween(p.q, r.fall.back().q) >= kLiftStep)
+      r.fall.push_back(p);
+  };
+  record();
   while (d->time < kMaxSettleTime) {
     mj_step(m, d);
     for (int i = 0; i < m->nq; ++i)
@@ -73,6 +81,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
     } else {
       slowSince = -1;
     }
+    record();
     if (d->qpos[pz.ringQposAdr + 2] < 0.05) break;  // on the floor already
   }
   mj_forward(m, d);
@@ -80,6 +89,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   const sim::Pose settledWorld = pz.ringPose(q);
   const sim::Pose givenWorld = w.cardPose() * given;
   r.settled = w.cardPose().inverse() * settledWorld;
+  r.fall.push_back(r.settled);
   r.drop = givenWorld.p.z() - settledWorld.p.z();
   r.moved = (settledWorld.p - givenWorld.p).norm();
   r.turned = sim::angleBetween(settledWorld.q, givenWorld.q);
@@ -180,25 +190,40 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
       if (clearForPlanning(p) && liftKeepsRule(p)) {
         end.free = p;
         end.lift = k * kLiftStep;
+        end.way = straightLine(end.settled, p, kLiftStep, radius);
         return;
       }
     }
-  // Where it turned as it settled (CenterHook's start turns 1.13 rad about the bridge), no
-  // translation may clear it: back along the straight line to the scenario's pose (which has
-  // the clearance), the first pose of it that is free.
-  const double back = (end.given.p - end.settled.p).norm() + radius * sim::angleBetween(end.settled.q, end.given.q);
-  const int n = std::max(1, static_cast<int>(std::ceil(back / kLiftStep)));
-  for (int k = 1; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    const sim::Pose p{end.settled.p + t * (end.given.p - end.settled.p), end.settled.q.slerp(t, end.given.q).normalized()};
-    if (clearForPlanning(p) && liftKeepsRule(p)) {
+  // Where it turned as it settled (CenterHook's start turns 1.13 rad about the bridge) no
+  // translation may clear it: back along the way physics took it, the first pose with the
+  // clearance whose way there keeps the lift's rule.
+  std::vector<sim::Pose> way{end.settled};
+  double travel = 0;
+  for (size_t k = end.fall.size() - 1; k-- > 0;) {
+    const sim::Pose& p = end.fall[k];
+    const std::vector<sim::Pose> step = straightLine(way.back(), p, kLiftStep, radius);
+    bool keeps = true;
+    for (size_t j = 1; j < step.size() && keeps; ++j) {
+      w.setRing(q, w.cardPose() * step[j]);
+      keeps = w.checkFollow(q, std::nullopt, false, depth).valid;
+    }
+    if (!keeps) {  // the way back goes deeper into the support than the rest pose
+      if (std::getenv("TANGLE_DEBUG"))
+        std::fprintf(stderr, "free pose for %s: the fall, reversed, leaves the lift's rule after %.1f mm (pose %zu of %zu)\n",
+                     field.c_str(), travel * 1e3, k, end.fall.size());
+      break;
+    }
+    travel += (p.p - way.back().p).norm() + radius * sim::angleBetween(p.q, way.back().q);
+    way.insert(way.end(), step.begin() + 1, step.end());
+    if (clearForPlanning(p)) {
       end.free = p;
-      end.lift = t * back;
+      end.lift = travel;
+      end.way = std::move(way);
       return;
     }
   }
   throw InputError(where, field, "the ring rests where neither a translation up to " + mm(kMaxLift) +
-                                     " nor the way back to the given pose gives it the planner's clearance (0.5 mm) "
+                                     " nor the way back along its fall gives it the planner's clearance (0.5 mm) "
                                      "keeping to its support");
 }
 

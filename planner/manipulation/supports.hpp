@@ -36,7 +36,9 @@ struct RestingEnd {
   double restTime = 0;                     // s simulated until at rest
   double speed = 0, spin = 0;              // at the end of the settle
   double depth = 0;                        // deepest ring-support contact at rest (m)
-  double lift = 0;                         // |free - settled| (m)
+  double lift = 0;                         // m of ring-point travel from settled to free
+  std::vector<sim::Pose> way;              // settled .. free, steps <= kLiftStep of ring-point travel
+  std::vector<sim::Pose> fall;             // the settle's poses, given .. settled, ~kLiftStep apart
   std::vector<std::string> touching;       // geoms of the support the settled ring touches
   std::string support;                     // the support's body name ("card", "table")
 };
@@ -50,9 +52,9 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
 
 // The nearest pose with the planner's clearance (level 1's world and level 2's follow check with
 // the robot at `robotStart`), translating the settled pose along the card's +y, then other
-// directions, in kLiftStep up to kMaxLift (else back along the line to the given pose), whose
-// straight line from the settled pose keeps the lift's rule; fills end.free and end.lift (m of
-// ring-point travel). Throws InputError(scenarioPath, field, ...) when none.
+// directions, in kLiftStep up to kMaxLift, whose straight line from the settled pose keeps the
+// lift's rule; else the first such pose back along the way physics took it (the fall, reversed).
+// Fills end.free, end.way and end.lift. Throws InputError(scenarioPath, field, ...) when none.
 void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart,
                   const std::string& scenarioPath, const std::string& field);
 

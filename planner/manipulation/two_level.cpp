@@ -209,7 +209,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   std::vector<sim::Pose> path;
   SupportSegments seg;
   if (start.resting) {
-    path = straightLine(start.settled, start.free, s.resolution, rw->ringRadius());
+    path = start.way;  // settled .. free, finer than the resolution
     path.pop_back();
     seg.liftDepth = start.depth + support_tuning::kSupportDepthSlack;
   }
