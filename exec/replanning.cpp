@@ -1,5 +1,6 @@
 #include "exec/replanning.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 
@@ -73,6 +74,13 @@ void Replanning::splice(plan::Plan& p, const plan::Plan& fresh, double t, size_t
   p.goalRing = fresh.goalRing;
   p.goalSupport = fresh.goalSupport;
   p.graspSwitches += fresh.graspSwitches;
+  // A resting end's marks: the lift keeps what was played of it, the drop moves to the new end
+  // (the replan ends at the same free goal, SolveContext::setRingGoal).
+  const int last = static_cast<int>(p.samples.size()) - 1;
+  for (plan::SupportContact& c : p.supportContacts) {
+    if (c.segment == "drop") c.from = c.to = last;
+    else c.to = std::min(c.to, static_cast<int>(seg));
+  }
 }
 
 }  // namespace tangle::exec

@@ -19,6 +19,8 @@ class SceneModels {
   explicit SceneModels(Scenario s) : s_(std::move(s)) {}
 
   const Scenario& scenario() const { return s_; }
+  // A resting goal: replans go to the free pose above where physics settled it.
+  void setRingGoal(const sim::Pose& inCard) { s_.ringGoal = inCard; }
   // The compiled model, once (a second call is a logic_error). Errors are InputError naming the
   // model file.
   sim::ModelPtr takeObject();

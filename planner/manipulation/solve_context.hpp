@@ -20,6 +20,8 @@ class SolveContext {
 
   const Scenario& scenario() const { return models_.scenario(); }
   const SceneModels& models() const { return models_; }
+  // A resting goal's free pose (card frame): the goal of this solve's replans.
+  void setRingGoal(const sim::Pose& inCard) { models_.setRingGoal(inCard); }
   // Static scene bodies for level 1's world only; before the first ringWorld call.
   void addObjectExtras(const std::string& worldbodyXml) { models_.addObjectExtras(worldbodyXml); }
 

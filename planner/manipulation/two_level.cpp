@@ -203,6 +203,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   if (start.resting) ends.ringStart = start.free;
   if (goal.resting) ends.ringGoal = goal.free;
   checkScenarioPoses(ends, *rw);
+  if (goal.resting) context->setRingGoal(goal.free);
   RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
   if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
   // The path: lift + level 1 + set-down, each joined at its free pose.
