@@ -62,6 +62,7 @@ json reportToJson(const SolveReport& r) {
           {"strategy", name(r.strategy)},
           {"time", timesToJson(r.time)}};
   addCounts(j, r);
+  if (!r.supports.is_null()) j["supports"] = r.supports;
   return j;
 }
 
@@ -86,6 +87,10 @@ SolveReport parseReport(const json& j, const std::string& where) {
   r.strategy = parseName<Strategy>(string(field(j, "strategy", "strategy"), where, "strategy"), where, "strategy");
   r.time = parseTimes(field(j, "time", "time"), where, "time");
   parseCounts(j, r, where, "");
+  if (j.contains("supports")) {
+    if (!j["supports"].is_object()) throw InputError(where, "supports", std::string("expected an object, got ") + j["supports"].type_name());
+    r.supports = j["supports"];
+  }
   return r;
 }
 
