@@ -261,6 +261,12 @@ int runRender(const RenderArgs& a) {
               "readPixels %.1f, smoothing %.1f, PNG %.1f, encode (ffmpeg) %.1f\n",
               ms * sink.recordSeconds(), ms * st.upload, ms * st.draw, ms * st.overlay, ms * st.readPixels,
               ms * st.smoothing, ms * sink.pngCpuSeconds(), ms * ffmpegCpu);
+  const render::RenderSink::Stalls stalls = sink.stalls();
+  std::printf("stalls, wall ms per frame: physics blocked on the in-flight cap %.1f, render threads idle %.1f "
+              "(start-up %.1f s), writer waiting for the next frame %.1f, pipe to ffmpeg %.1f, ffmpeg close %.2f s; "
+              "2-core bound %.1f frames/s\n",
+              ms * stalls.physicsBlocked, ms * stalls.renderIdle, stalls.renderStartup, ms * stalls.writerIdle,
+              ms * stalls.pipeWrite, stalls.close, cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0);
   nlohmann::json stats = {
       {"frames", sink.frames()},
       {"width", ro.width},
@@ -291,6 +297,15 @@ int runRender(const RenderArgs& a) {
         {"other_threads", ms * (cpu - physicsCpu - renderCpu)},
         {"ffmpeg", ms * ffmpegCpu}}},
       {"physics_wait_ms_per_frame", ms * sink.waitSeconds()},
+      // Wall ms per frame each stage spends idle or blocked (docs/rendering.md, "Stalls").
+      {"stalls_ms_per_frame",
+       {{"physics_blocked_on_cap", ms * stalls.physicsBlocked},
+        {"render_threads_idle", ms * stalls.renderIdle},
+        {"render_threads_startup", ms * stalls.renderStartup},
+        {"writer_idle", ms * stalls.writerIdle},
+        {"pipe_write", ms * stalls.pipeWrite},
+        {"ffmpeg_close", ms * stalls.close}}},
+      {"two_core_bound_fps", cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0},
   };
   writeJson((fs::path(a.dir) / "render.json").string(), stats);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching

@@ -228,6 +228,7 @@ void RenderSink::rethrowError() {
 
 void RenderSink::renderLoop(int /*thread*/) {
   try {
+    const double s0 = now();
     OffscreenRenderer renderer(renderModel_.get(), o_.width, o_.height, o_.where, o_.quality);
     {
       // No thread renders until every context is made (mjr_makeContext reloads MuJoCo's
@@ -236,12 +237,15 @@ void RenderSink::renderLoop(int /*thread*/) {
       ++ready_;
       wake_.notify_all();
       wake_.wait(lock, [this] { return ready_ == threads_ || error_ || drop_; });
+      stalls_.renderStartup += now() - s0;
     }
     for (;;) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        const double w0 = now();
         wake_.wait(lock, [this] { return !todo_.empty() || stop_ || error_; });
+        stalls_.renderIdle += now() - w0;
         if (error_ || drop_ || todo_.empty()) return;  // an error, an abort, or nothing left
         job = std::move(todo_.front());
         todo_.pop_front();
@@ -279,9 +283,11 @@ void RenderSink::writerLoop() {
       Image img;
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        const double w0 = now();
         wake_.wait(lock, [this] {
           return rendered_.count(nextWrite_) || error_ || drop_ || (stop_ && nextWrite_ == nextSeq_);
         });
+        stalls_.writerIdle += now() - w0;
         if (error_ || drop_ || !rendered_.count(nextWrite_)) return;  // an error, an abort, or all written
         auto it = rendered_.find(nextWrite_);
         img = std::move(it->second);
@@ -293,6 +299,7 @@ void RenderSink::writerLoop() {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         encodeSeconds_ += t1 - t0;
+        stalls_.pipeWrite += t1 - t0;
         ++nextWrite_;
       }
       wake_.notify_all();
@@ -315,6 +322,13 @@ RenderStageTimes RenderSink::stageTimes() const {
 double RenderSink::pngCpuSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return pngCpuSeconds_;
+}
+
+RenderSink::Stalls RenderSink::stalls() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Stalls s = stalls_;
+  s.physicsBlocked = waitSeconds_;
+  return s;
 }
 
 double RenderSink::encodeSeconds() const {
@@ -383,6 +397,7 @@ void RenderSink::finish() {
     video_->close();
     std::lock_guard<std::mutex> lock(mutex_);
     encodeSeconds_ += now() - t0;
+    stalls_.close += now() - t0;
   }
   if (firstFrame_ >= 0) wallSeconds_ = now() - firstFrame_;
   if (o_.progress && tty_ && frames_ > 0) std::fputc('\n', stderr);

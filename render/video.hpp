@@ -119,6 +119,21 @@ class RenderSink : public sim::FrameSink {
   double waitSeconds() const { return waitSeconds_; }
   double wallSeconds() const { return wallSeconds_; }
 
+  // Where the pipeline stalls, wall seconds summed over frames (docs/rendering.md, "Stalls"):
+  // render threads idle for want of a recorded scene (summed over the threads, start-up wait for
+  // the other contexts apart), the writer idle for want of the next frame in order, and the
+  // writer blocked in the pipe to ffmpeg (x264 slower than the frames come). waitSeconds() is
+  // the physics thread blocked on the in-flight cap.
+  struct Stalls {
+    double physicsBlocked = 0;  // = waitSeconds()
+    double renderIdle = 0;      // render threads waiting for a scene (sum over threads)
+    double renderStartup = 0;   // render threads making their contexts and waiting for the others
+    double writerIdle = 0;      // writer waiting for the next in-order frame
+    double pipeWrite = 0;       // writer blocked writing a frame to ffmpeg
+    double close = 0;           // finish(): ffmpeg flushing its last frames
+  };
+  Stalls stalls() const;
+
  private:
   struct Job {
     long seq = 0;  // order of arrival: the video's order
@@ -159,6 +174,7 @@ class RenderSink : public sim::FrameSink {
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;
   double renderCpuSeconds_ = 0, pngCpuSeconds_ = 0, encodeSeconds_ = 0;
+  Stalls stalls_;
   RenderStageTimes stages_;
   std::vector<std::thread> renderers_;
   std::thread writer_;
