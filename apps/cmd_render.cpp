@@ -262,11 +262,12 @@ int runRender(const RenderArgs& a) {
               ms * sink.recordSeconds(), ms * st.upload, ms * st.draw, ms * st.overlay, ms * st.readPixels,
               ms * st.smoothing, ms * sink.pngCpuSeconds(), ms * ffmpegCpu);
   const render::RenderSink::Stalls stalls = sink.stalls();
-  std::printf("stalls, wall ms per frame: physics blocked on the in-flight cap %.1f, render threads idle %.1f "
-              "(start-up %.1f s), writer waiting for the next frame %.1f, pipe to ffmpeg %.1f, ffmpeg close %.2f s; "
-              "2-core bound %.1f frames/s\n",
-              ms * stalls.physicsBlocked, ms * stalls.renderIdle, stalls.renderStartup, ms * stalls.writerIdle,
-              ms * stalls.pipeWrite, stalls.close, cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0);
+  std::printf("stalls, wall ms per frame: physics blocked on the scene queue %.1f (peak %.0f MB), render threads "
+              "idle %.1f, blocked on the writer %.1f (start-up %.1f s), writer waiting for the next frame %.1f, pipe to "
+              "ffmpeg %.1f, ffmpeg close %.2f s; 2-core bound %.1f frames/s\n",
+              ms * stalls.physicsBlocked, sink.peakRecordedBytes() / 1048576.0, ms * stalls.renderIdle,
+              ms * stalls.renderBlocked, stalls.renderStartup, ms * stalls.writerIdle, ms * stalls.pipeWrite,
+              stalls.close, cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0);
   nlohmann::json stats = {
       {"frames", sink.frames()},
       {"width", ro.width},
@@ -301,10 +302,12 @@ int runRender(const RenderArgs& a) {
       {"stalls_ms_per_frame",
        {{"physics_blocked_on_cap", ms * stalls.physicsBlocked},
         {"render_threads_idle", ms * stalls.renderIdle},
+        {"render_threads_blocked_on_writer", ms * stalls.renderBlocked},
         {"render_threads_startup", ms * stalls.renderStartup},
         {"writer_idle", ms * stalls.writerIdle},
         {"pipe_write", ms * stalls.pipeWrite},
         {"ffmpeg_close", ms * stalls.close}}},
+      {"record_ahead", {{"frames", sink.recordAheadFrames()}, {"peak_mb", sink.peakRecordedBytes() / 1048576.0}}},
       {"two_core_bound_fps", cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0},
   };
   writeJson((fs::path(a.dir) / "render.json").string(), stats);

@@ -25,7 +25,11 @@
              width="512" height="512"/>
   </asset>
   <worldbody>
-    <geom name="floor" type="plane" size="4 4 0.05" material="floor" contype="1" conaffinity="1"/>
+    <!-- size's third value is the plane's render grid only (collision is the infinite plane):
+         MuJoCo draws the floor as (8 m / spacing)^2 quads in every pass. 0.05 m made 25600 quads,
+         ~8 ms of a 640x480 frame under llvmpipe; 0.5 m (256 quads) changes pixels by at most 3/255
+         (docs/rendering.md, "Where the time goes"). -->
+    <geom name="floor" type="plane" size="4 4 0.5" material="floor" contype="1" conaffinity="1"/>
     <light name="sun" pos="1 -1 3" dir="-0.3 0.3 -1" directional="true" castshadow="true"/>
     <light name="fill" pos="-1 1 2.5" dir="0.4 -0.3 -1" directional="true" castshadow="false"
            diffuse="0.3 0.3 0.3"/>

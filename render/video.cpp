@@ -157,6 +157,13 @@ int defaultRenderThreads() {
   return std::clamp(static_cast<int>(cores), 1, kMaxRenderThreads);
 }
 
+size_t RenderSink::Job::bytes() const {
+  size_t n = sizeof(Job) + scene.geoms.capacity() * sizeof(mjvGeom) +
+             (scene.skinvert.capacity() + scene.skinnormal.capacity()) * sizeof(float);
+  for (const std::string& line : overlay) n += line.capacity();
+  return n;
+}
+
 RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   if (o_.renderThreads < 0 || o_.renderThreads > kMaxRenderThreads)
     throw InputError("render threads", "", "must be 0 (one per core) to " + std::to_string(kMaxRenderThreads) +
@@ -166,8 +173,9 @@ RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   if (!o_.framesDir.empty()) std::filesystem::create_directories(o_.framesDir);
   if (!o_.videoPath.empty())
     video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps, o_.quality.x264Preset);
-  // Frames between frame() and the video: two per render thread (one rendering, one waiting) and
-  // two for the writer, at most 64 MB of pixels (but at least one per render thread and one more).
+  // Images rendering or rendered and not yet in the video: two per render thread (one rendering,
+  // one waiting) and two for the writer, at most 64 MB of pixels (but at least one per render
+  // thread and one more).
   constexpr size_t kMaxPipelineBytes = size_t{64} << 20;
   const size_t frameBytes = static_cast<size_t>(o_.width) * static_cast<size_t>(o_.height) * 3;
   const long byBytes = static_cast<long>(kMaxPipelineBytes / std::max<size_t>(frameBytes, 1));
@@ -199,6 +207,7 @@ void RenderSink::fail(std::exception_ptr e) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) error_ = e;
     todo_.clear();
+    recordedBytes_ = 0;
     rendered_.clear();
   }
   wake_.notify_all();
@@ -247,8 +256,18 @@ void RenderSink::renderLoop(int /*thread*/) {
         wake_.wait(lock, [this] { return !todo_.empty() || stop_ || error_; });
         stalls_.renderIdle += now() - w0;
         if (error_ || drop_ || todo_.empty()) return;  // an error, an abort, or nothing left
+        // The next frame in order is always inside the window (it is rendered, rendering, or
+        // the front of todo_), so this wait ends.
+        const double w1 = now();
+        wake_.wait(lock, [this] {
+          return todo_.empty() || todo_.front().seq - nextWrite_ < maxInFlight_ || error_ || drop_;
+        });
+        stalls_.renderBlocked += now() - w1;
+        if (error_ || drop_) return;
+        if (todo_.empty()) continue;  // another thread took it
         job = std::move(todo_.front());
         todo_.pop_front();
+        recordedBytes_ -= job.bytes();
       }
       const double t0 = threadCpuSeconds();
       Image img = renderer.render(job.scene, job.overlay);
@@ -331,6 +350,16 @@ RenderSink::Stalls RenderSink::stalls() const {
   return s;
 }
 
+size_t RenderSink::peakRecordedBytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return peakRecordedBytes_;
+}
+
+size_t RenderSink::recordAheadFrames() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return maxRecorded_;
+}
+
 double RenderSink::encodeSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return encodeSeconds_;
@@ -355,9 +384,13 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   const double t1 = now();
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [this] { return nextSeq_ - nextWrite_ < maxInFlight_ || error_; });
+    if (nextSeq_ == 0)  // the first scene sizes the queue (later ones differ by a few geoms)
+      maxRecorded_ = std::max<size_t>(1, o_.recordAheadBytes / std::max<size_t>(job.bytes(), 1));
+    wake_.wait(lock, [this] { return todo_.size() < maxRecorded_ || error_; });
     if (!error_) {
       job.seq = nextSeq_++;
+      recordedBytes_ += job.bytes();
+      peakRecordedBytes_ = std::max(peakRecordedBytes_, recordedBytes_);
       todo_.push_back(std::move(job));
     }
   }

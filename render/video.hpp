@@ -55,6 +55,9 @@ class VideoWriter {
   std::unique_ptr<SigpipeGuard> sigpipe_;
 };
 
+// RenderSinkOptions::recordAheadBytes by default (docs/rendering.md, "Record ahead").
+constexpr size_t kDefaultRecordAheadBytes = size_t{192} << 20;
+
 struct RenderSinkOptions {
   int width = 640, height = 480;
   double fps = 30;              // must equal the executor's ExecOptions::frameRate
@@ -65,6 +68,12 @@ struct RenderSinkOptions {
   std::string videoPath;        // "" = no video
   bool progress = true;         // progress on stderr (bar on a terminal, lines otherwise)
   std::string where = "model";  // names the model in errors
+  // Recorded scenes waiting for a render thread, at most this many bytes (at least one scene):
+  // the physics thread runs ahead of the renders by up to this much, so a slow stretch of
+  // physics (contacts, a replan) does not starve the render threads. A 640x480 TakeOut frame's
+  // scene is ~40 KB, so the default holds ~4800 frames (a CenterHook video whole); 0 keeps the
+  // physics in lockstep with the renders (one scene waiting).
+  size_t recordAheadBytes = kDefaultRecordAheadBytes;
   // Called on the render thread right after frame `frameIndex` is drawn (tests use it to make
   // frames finish out of order).
   std::function<void(int frameIndex)> afterRender;
@@ -91,8 +100,9 @@ std::vector<std::string> overlayLines(const sim::FrameInfo& info);
 // Threads: the calling thread only steps the physics and records scenes (mjv_updateScene).
 // Render threads take frames in turn; the pipe to ffmpeg is fed by one writer thread, strictly
 // in frame order (frames finished early wait for the ones before them). At most a few frames
-// (<= 64 MB of pixels, 2 per render thread + 2) are between frame() and the video, then
-// frame() blocks. An error on any thread (a PNG that cannot be written, ffmpeg gone, a GL
+// (<= 64 MB of pixels, 2 per render thread + 2) are rendered or rendering and not yet in the
+// video (then the render threads wait for the writer); recorded scenes queue up to
+// recordAheadBytes (then frame() blocks). An error on any thread (a PNG that cannot be written, ffmpeg gone, a GL
 // failure) is thrown by the next frame() or by finish(), with its original type.
 class RenderSink : public sim::FrameSink {
  public:
@@ -127,12 +137,16 @@ class RenderSink : public sim::FrameSink {
   struct Stalls {
     double physicsBlocked = 0;  // = waitSeconds()
     double renderIdle = 0;      // render threads waiting for a scene (sum over threads)
+    double renderBlocked = 0;   // render threads waiting for the writer (the image window full)
     double renderStartup = 0;   // render threads making their contexts and waiting for the others
     double writerIdle = 0;      // writer waiting for the next in-order frame
     double pipeWrite = 0;       // writer blocked writing a frame to ffmpeg
     double close = 0;           // finish(): ffmpeg flushing its last frames
   };
   Stalls stalls() const;
+  // Most bytes of recorded scenes queued at once, and how many scenes the queue holds.
+  size_t peakRecordedBytes() const;
+  size_t recordAheadFrames() const;
 
  private:
   struct Job {
@@ -140,6 +154,7 @@ class RenderSink : public sim::FrameSink {
     int index = 0;  // the executor's frame index: the PNG's name
     FrameScene scene;
     std::vector<std::string> overlay;
+    size_t bytes() const;  // memory the queued job holds
   };
   void start(const sim::FrameInfo& info);  // first frame: model copy, render and writer threads
   void progress(const sim::FrameInfo& info, bool last);
@@ -169,7 +184,9 @@ class RenderSink : public sim::FrameSink {
   std::map<long, Image> rendered_;    // rendered, waiting for the video (by seq)
   long nextSeq_ = 0;                  // next seq frame() gives out
   long nextWrite_ = 0;                // next seq the writer passes on
-  long maxInFlight_ = 2;              // seq - nextWrite_ bound
+  long maxInFlight_ = 2;              // images: a render thread takes seq only if seq - nextWrite_ < this
+  size_t maxRecorded_ = 1;            // scenes in todo_ (from recordAheadBytes and the first scene's size)
+  size_t recordedBytes_ = 0, peakRecordedBytes_ = 0;  // todo_'s scenes (now, most)
   int ready_ = 0;                     // render threads with their GL context made
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;

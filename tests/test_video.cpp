@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -317,6 +319,92 @@ TEST(renderSink, FramesStayInOrderAcrossRenderThreads) {
     for (int j = 1; j < n; ++j)
       if (meanAbsDiff(video[k], reference[j]) < meanAbsDiff(video[k], reference[best])) best = j;
     EXPECT_EQ(best, k) << "video frame " << k;
+  }
+}
+
+// Record-ahead (the physics runs ahead of the renders by up to recordAheadBytes of scenes) and
+// lockstep (one scene waiting) give the same PNGs, byte for byte, and the same video frames. In
+// the record-ahead run frame 0's render thread is held until every frame is recorded, so the
+// queue must hold them: a sink that still tied the physics to the renders would hang there (the
+// ctest timeout fails it) or fail the queue checks; one that dropped or reordered scenes fails
+// the picture checks.
+TEST(renderSink, RecordAheadGivesTheSameFramesAsLockstep) {
+  using namespace tangle;
+  sim::ModelPtr model = sim::loadModel(kColors);
+  const mjModel* m = model.get();
+  sim::DataPtr data = sim::makeData(m);
+  const int w = 96, h = 64, n = 14;
+  struct Result {
+    std::vector<Image> png, video;
+    size_t queueFrames = 0, peakBytes = 0;
+  };
+  auto film = [&](const std::string& name, size_t recordAheadBytes, bool holdFrameZero) {
+    const fs::path dir = tempDir(name);
+    render::RenderSinkOptions o;
+    o.width = w;
+    o.height = h;
+    o.fps = 10;
+    o.camera = render::CameraSpec::named("front");
+    o.quality = render::renderQuality("default");
+    o.renderThreads = 2;
+    o.framesDir = (dir / "frames").string();
+    o.videoPath = (dir / "v.mp4").string();
+    o.progress = false;
+    o.where = kColors;
+    o.recordAheadBytes = recordAheadBytes;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool allRecorded = false;
+    if (holdFrameZero)
+      o.afterRender = [&](int index) {
+        if (index != 0) return;
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait(lock, [&] { return allRecorded; });
+      };
+    render::RenderSink sink(o);
+    for (int k = 0; k < n; ++k) {
+      data->qpos[0] = -0.9 + 0.13 * k;  // the sphere ("ring", free joint) slides along x
+      mj_forward(m, data.get());
+      sim::FrameInfo fi;
+      fi.m = m;
+      fi.d = data.get();
+      fi.frameIndex = k;
+      fi.frameCount = n;
+      fi.time = k / 10.0;
+      sink.frame(fi);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      allRecorded = true;
+    }
+    cv.notify_all();
+    sink.finish();
+    Result r;
+    for (int k = 0; k < n; ++k) {
+      char file[32];
+      std::snprintf(file, sizeof file, "frame_%05d.png", k);
+      r.png.push_back(render::readPng((dir / "frames" / file).string()));
+    }
+    r.video = decodeVideo(dir / "v.mp4", w, h);
+    r.queueFrames = sink.recordAheadFrames();
+    r.peakBytes = sink.peakRecordedBytes();
+    return r;
+  };
+  const Result lockstep = film("lockstep", 0, false);
+  const Result ahead = film("ahead", render::kDefaultRecordAheadBytes, true);
+  EXPECT_EQ(lockstep.queueFrames, 1u);
+  EXPECT_GE(ahead.queueFrames, static_cast<size_t>(n));
+  // Frame 0 held: the image window (at most 2 per render thread + 2 = 6 frames past the last
+  // one written) keeps frames 6.. queued while the physics records on.
+  EXPECT_GE(ahead.peakBytes, 6 * lockstep.peakBytes);
+  ASSERT_EQ(lockstep.video.size(), static_cast<size_t>(n));
+  ASSERT_EQ(ahead.video.size(), static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    EXPECT_EQ(ahead.png[k].rgb, lockstep.png[k].rgb) << "frame " << k;
+    EXPECT_EQ(ahead.video[k].rgb, lockstep.video[k].rgb) << "video frame " << k;
+    if (k > 0) {
+      EXPECT_GT(meanAbsDiff(lockstep.png[k], lockstep.png[k - 1]), 0.5) << "frame " << k;
+    }
   }
 }
 
