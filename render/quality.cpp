@@ -10,13 +10,13 @@ const std::vector<RenderQuality>& presets() {
   static const std::vector<RenderQuality> table = {
       // No shadows, no anti-aliasing, no reflection: shapes and colours only.
       {"draft", /*shadowSize=*/0, /*samples=*/0, /*smoothEdges=*/false, /*reflection=*/false, /*skybox=*/true,
-       /*slices=*/14, /*stacks=*/8, /*x264Preset=*/"ultrafast"},
+       /*slices=*/14, /*stacks=*/8, /*boxQuads=*/1, /*x264Preset=*/"ultrafast"},
       // Shadows and anti-aliasing kept; the floor's faint reflection (reflectance 0.05) dropped.
       {"default", /*shadowSize=*/2048, /*samples=*/0, /*smoothEdges=*/true, /*reflection=*/false, /*skybox=*/true,
-       /*slices=*/20, /*stacks=*/12, /*x264Preset=*/"veryfast"},
+       /*slices=*/20, /*stacks=*/12, /*boxQuads=*/1, /*x264Preset=*/"veryfast"},
       // The look of models/scene.xml before the presets: 4096 shadow map, 4x MSAA, reflection.
       {"high", /*shadowSize=*/4096, /*samples=*/4, /*smoothEdges=*/false, /*reflection=*/true, /*skybox=*/true,
-       /*slices=*/0, /*stacks=*/0, /*x264Preset=*/"medium"},
+       /*slices=*/0, /*stacks=*/0, /*boxQuads=*/0, /*x264Preset=*/"medium"},
   };
   return table;
 }

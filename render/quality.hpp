@@ -21,6 +21,10 @@ struct RenderQuality {
   // Facets of MuJoCo's built-in spheres, capsules and cylinders (vis.quality.numslices /
   // numstacks, 28 / 16 by default); 0: the model's. Every facet is drawn once per pass.
   int slices = 0, stacks = 0;
+  // Quads per side of each box face (vis.quality.numquads, 4 by default); 0: the model's. The
+  // subdivision only samples per-vertex lighting more finely: with our directional lights 1
+  // changes a few edge pixels and saves ~5 ms of a default frame (docs/rendering.md).
+  int boxQuads = 0;
   std::string x264Preset = "medium";  // video encoder speed (same CRF quality; faster = larger file)
 
   bool shadows() const { return shadowSize > 0; }

@@ -91,7 +91,8 @@ sim::ModelPtr OffscreenRenderer::renderModel(const mjModel* m, int width, int he
   const bool otherQuality =
       quality && (m->vis.quality.shadowsize != quality->shadowSize || m->vis.quality.offsamples != quality->samples ||
                   (quality->slices > 0 && m->vis.quality.numslices != quality->slices) ||
-                  (quality->stacks > 0 && m->vis.quality.numstacks != quality->stacks));
+                  (quality->stacks > 0 && m->vis.quality.numstacks != quality->stacks) ||
+                  (quality->boxQuads > 0 && m->vis.quality.numquads != quality->boxQuads));
   if (!small && !otherQuality) return nullptr;
   sim::ModelPtr copy(mj_copyModel(nullptr, m));
   if (!copy) throw MujocoError("mj_copyModel failed");
@@ -104,6 +105,7 @@ sim::ModelPtr OffscreenRenderer::renderModel(const mjModel* m, int width, int he
     copy->vis.quality.offsamples = quality->samples;
     if (quality->slices > 0) copy->vis.quality.numslices = quality->slices;
     if (quality->stacks > 0) copy->vis.quality.numstacks = quality->stacks;
+    if (quality->boxQuads > 0) copy->vis.quality.numquads = quality->boxQuads;
   } else {
     copy->vis.global.offwidth = std::max(copy->vis.global.offwidth, width);
     copy->vis.global.offheight = std::max(copy->vis.global.offheight, height);

@@ -299,6 +299,7 @@ TEST(renderQuality, PresetsByName) {
   EXPECT_TRUE(high.skybox);
   EXPECT_EQ(high.slices, 0);  // the model's facets
   EXPECT_EQ(high.stacks, 0);
+  EXPECT_EQ(high.boxQuads, 0);
   EXPECT_EQ(high.x264Preset, "medium");
   try {
     tangle::render::renderQuality("ultra");
