@@ -1,5 +1,5 @@
 // `tangle render DIR [--size WxH] [--fps N] [--camera NAME] [--quality draft|default|high]
-// [--render-threads N] [--shadow-size N] [--samples N] [--reflection on|off] [--smooth-edges on|off]`:
+// [--render-threads N] [--record-ahead-mb M] [--shadow-size N] [--samples N] [--reflection on|off] [--smooth-edges on|off]`:
 // re-run a solved plan through the physics (DIR/plan.json on DIR/scene.xml) and film it:
 // DIR/frames/frame_NNNNN.png, DIR/video.mp4, the verdict DIR/execution.json and the frame rate
 // and CPU per stage DIR/render.json. The video is written either way; exit 1 when the verdict
@@ -41,6 +41,7 @@ struct RenderArgs {
   std::string camera;
   std::string quality = "default";
   int renderThreads = 0;
+  double recordAheadMb = static_cast<double>(render::kDefaultRecordAheadBytes >> 20);
   // Knobs of the preset overridden (docs/rendering.md's sweep).
   std::optional<int> shadowSize, samples;
   std::optional<bool> reflection, smoothEdges;
@@ -185,6 +186,7 @@ int runRender(const RenderArgs& a) {
   ro.fps = a.fps;
   ro.quality = quality;
   ro.renderThreads = a.renderThreads;
+  ro.recordAheadBytes = static_cast<size_t>(a.recordAheadMb * 1048576.0);
   ro.where = l.scene;
   // --camera, else the scenario's camera, else the scene's close-up camera if it has one, else
   // the free default.
@@ -344,6 +346,10 @@ void addRenderCommands(CLI::App& app) {
                          std::to_string(render::kMaxRenderThreads) + ")")
       ->capture_default_str()
       ->check(CLI::Range(0, render::kMaxRenderThreads));
+  render->add_option("--record-ahead-mb", a->recordAheadMb,
+                     "recorded scenes the physics may run ahead of the renders (MB; 0: lockstep, one scene)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 4096.0));
   render->add_option("--shadow-size", a->shadowSize, "override the preset: shadow-map texels per side (0: no shadows)")
       ->check(CLI::Range(0, 8192));
   render->add_option("--samples", a->samples, "override the preset: multisamples per pixel (0: none)")

@@ -2,14 +2,15 @@
 """Frame rate and CPU per stage of `tangle render` on one run folder (docs/rendering.md).
 
   scripts/render_speed.py RUN_DIR [--tangle build/bin/tangle] [--runs 3] [--qualities draft,default,high]
-                          [--baseline OLD_TANGLE] [--fps 30] [--threads 0]
+                          [--baseline OLD_TANGLE] [--fps 30] [--threads 0] [--record-ahead-mb M]
   scripts/render_speed.py RUN_DIR --sweep [--fps 5]      # one knob at a time around the default preset
   scripts/render_speed.py RUN_DIR --pictures FRAME --out docs/   # docs/render-<quality>.png, one per preset
 
 Each render runs on a fresh copy of RUN_DIR (plan.json, scene.xml; run from the source tree so the
 plan's scenario, hence its camera, is found). Figures are medians over --runs: frames/s over the
 whole filmed run (physics -> mp4 written, from the render's own summary), CPU ms per frame of the
-whole process plus ffmpeg (getrusage), and per stage (DIR/render.json). The machine's load
+whole process plus ffmpeg (getrusage), per stage and the pipeline's stalls (DIR/render.json), and the
+2-core bound (2 cores / CPU per frame). The machine's load
 (1-minute average) before each run is printed: wall-clock figures mean little on a loaded machine,
 CPU per frame much more. A baseline binary (an older tangle without render.json) is run with its
 own settings and reported by wall time and /usr/bin/time CPU only.
@@ -26,6 +27,10 @@ import tempfile
 import time
 
 STAGES = ["mjv_update_scene", "mjr_render", "overlay", "read_pixels", "smoothing", "png", "ffmpeg"]
+# Wall ms per frame each stage spends idle or blocked (render.json "stalls_ms_per_frame").
+STALLS = ["physics_blocked_on_scene_queue", "render_threads_idle", "render_threads_blocked_on_writer",
+          "writer_idle", "pipe_write"]
+STALL_NAMES = ["phys. blocked", "render idle", "render blocked", "writer idle", "pipe"]
 
 # One knob at a time, the rest as the default preset (render/quality.cpp).
 SWEEP = [
@@ -100,16 +105,22 @@ def summarize(label, runs):
     if "stats" in runs[0]:
         for s in STAGES:
             row[s] = med([r["stats"]["cpu_ms_per_frame"][s] for r in runs])
+        if "stalls_ms_per_frame" in runs[0]["stats"]:
+            for s in STALLS:
+                row[s] = med([r["stats"]["stalls_ms_per_frame"][s] for r in runs])
+    # 2 cores / CPU per frame: the frame rate if both cores were kept busy.
+    row["bound"] = 2e3 / row["cpu_ms"] if row["cpu_ms"] > 0 else float("nan")
     return row
 
 
 def print_table(rows):
-    print("| setting | frames | frames/s (median) | CPU ms/frame, all threads + ffmpeg | " +
-          " | ".join(STAGES) + " | load | runs |")
-    print("|---" * (len(STAGES) + 6) + "|")
+    print("| setting | frames | frames/s (median) | CPU ms/frame, all threads + ffmpeg | 2-core bound | " +
+          " | ".join(STAGES) + " | " + " | ".join("stall: " + n for n in STALL_NAMES) + " | load | runs |")
+    print("|---" * (len(STAGES) + len(STALLS) + 7) + "|")
     for r in rows:
-        stages = " | ".join(f"{r[s]:.1f}" if s in r else "–" for s in STAGES)
-        print(f"| {r['label']} | {r['frames']} | {r['fps']:.1f} | {r['cpu_ms']:.1f} | {stages} | {r['load']:.1f} | {r['runs']} |")
+        stages = " | ".join(f"{r[s]:.1f}" if s in r else "–" for s in STAGES + STALLS)
+        print(f"| {r['label']} | {r['frames']} | {r['fps']:.1f} | {r['cpu_ms']:.1f} | {r['bound']:.0f} | {stages} | "
+              f"{r['load']:.1f} | {r['runs']} |")
     sys.stdout.flush()
 
 
@@ -122,6 +133,7 @@ def main():
     ap.add_argument("--baseline", help="an older tangle binary, run with its own settings")
     ap.add_argument("--fps", default="30")
     ap.add_argument("--threads", default="0", help="--render-threads")
+    ap.add_argument("--record-ahead-mb", help="--record-ahead-mb (0: physics in lockstep with the renders)")
     ap.add_argument("--sweep", action="store_true")
     ap.add_argument("--pictures", type=int, metavar="FRAME")
     ap.add_argument("--out", default="docs")
@@ -146,8 +158,9 @@ def main():
             runs = [run_once(a.baseline, a.run_dir, ["--fps", a.fps], baseline=True) for _ in range(a.runs)]
             rows.append(summarize("baseline (" + a.baseline + ")", runs))
             print_table(rows[-1:])
+        extra = ["--record-ahead-mb", a.record_ahead_mb] if a.record_ahead_mb is not None else []
         for q in a.qualities.split(","):
-            runs = [run_once(a.tangle, a.run_dir, ["--fps", a.fps, "--render-threads", a.threads, "--quality", q])
+            runs = [run_once(a.tangle, a.run_dir, ["--fps", a.fps, "--render-threads", a.threads, "--quality", q] + extra)
                     for _ in range(a.runs)]
             rows.append(summarize(q, runs))
             print_table(rows[-1:])
