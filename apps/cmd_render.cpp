@@ -305,7 +305,7 @@ int runRender(const RenderArgs& a) {
       {"physics_wait_ms_per_frame", ms * sink.waitSeconds()},
       // Wall ms per frame each stage spends idle or blocked (docs/rendering.md, "Stalls").
       {"stalls_ms_per_frame",
-       {{"physics_blocked_on_cap", ms * stalls.physicsBlocked},
+       {{"physics_blocked_on_scene_queue", ms * stalls.physicsBlocked},
         {"render_threads_idle", ms * stalls.renderIdle},
         {"render_threads_blocked_on_writer", ms * stalls.renderBlocked},
         {"render_threads_startup", ms * stalls.renderStartup},
