@@ -256,6 +256,17 @@ TEST(overlay, LinesNameProblemTimePhaseAndGrasps) {
 // The pipeline on its own: frames of a moving sphere given to a RenderSink with two render
 // threads, every even frame held back on its render thread so that odd frames finish first.
 // Each PNG must be exactly the picture of its own state, and the video must show them in order.
+// Hands `sink` frame k of n: the state in `d` (after mj_forward), at 10 frames/s.
+static void feedFrame(tangle::render::RenderSink& sink, const mjModel* m, mjData* d, int k, int n) {
+  tangle::sim::FrameInfo fi;
+  fi.m = m;
+  fi.d = d;
+  fi.frameIndex = k;
+  fi.frameCount = n;
+  fi.time = k / 10.0;
+  sink.frame(fi);
+}
+
 TEST(renderSink, FramesStayInOrderAcrossRenderThreads) {
   using namespace tangle;
   const fs::path dir = tempDir("sink");
@@ -295,13 +306,7 @@ TEST(renderSink, FramesStayInOrderAcrossRenderThreads) {
   render::RenderSink sink(o);
   for (int k = 0; k < n; ++k) {
     place(k);
-    sim::FrameInfo fi;
-    fi.m = m;
-    fi.d = data.get();
-    fi.frameIndex = k;
-    fi.frameCount = n;
-    fi.time = k / 10.0;
-    sink.frame(fi);
+    feedFrame(sink, m, data.get(), k, n);
   }
   sink.finish();
   EXPECT_EQ(sink.frames(), n);
@@ -365,13 +370,7 @@ TEST(renderSink, RecordAheadGivesTheSameFramesAsLockstep) {
     for (int k = 0; k < n; ++k) {
       data->qpos[0] = -0.9 + 0.13 * k;  // the sphere ("ring", free joint) slides along x
       mj_forward(m, data.get());
-      sim::FrameInfo fi;
-      fi.m = m;
-      fi.d = data.get();
-      fi.frameIndex = k;
-      fi.frameCount = n;
-      fi.time = k / 10.0;
-      sink.frame(fi);
+      feedFrame(sink, m, data.get(), k, n);
     }
     {
       std::lock_guard<std::mutex> lock(mu);
