@@ -70,9 +70,9 @@ struct RenderSinkOptions {
   std::string where = "model";  // names the model in errors
   // Recorded scenes waiting for a render thread, at most this many bytes (at least one scene):
   // the physics thread runs ahead of the renders by up to this much, so a slow stretch of
-  // physics (contacts, a replan) does not starve the render threads. A 640x480 TakeOut frame's
-  // scene is ~40 KB, so the default holds ~4800 frames (a CenterHook video whole); 0 keeps the
-  // physics in lockstep with the renders (one scene waiting).
+  // physics (contacts, a replan) does not starve the render threads. A TakeOut frame's scene is
+  // ~25 KB, so the default holds ~7000 frames (a CenterHook video whole); 0 keeps the physics in
+  // lockstep with the renders (one scene waiting).
   size_t recordAheadBytes = kDefaultRecordAheadBytes;
   // Called on the render thread right after frame `frameIndex` is drawn (tests use it to make
   // frames finish out of order).
