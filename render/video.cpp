@@ -284,10 +284,12 @@ void RenderSink::renderLoop(int /*thread*/) {
         renderCpuSeconds_ += t1 - t0;
         stages_ += renderer.lastTimes();
         pngCpuSeconds_ += t2 - t1;
-        if (video_)
-          rendered_.emplace(job.seq, std::move(img));
-        else
+        if (video_) {
+          rendered_.emplace(job.seq, Rendered{std::move(img), job.time, job.frameCount});
+        } else {
           ++nextWrite_;  // nothing to keep in order: the frame is done
+          if (o_.progress) progress(nextWrite_, job.frameCount, job.time);
+        }
       }
       wake_.notify_all();
     }
@@ -299,7 +301,7 @@ void RenderSink::renderLoop(int /*thread*/) {
 void RenderSink::writerLoop() {
   try {
     for (;;) {
-      Image img;
+      Rendered frame;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const double w0 = now();
@@ -309,17 +311,18 @@ void RenderSink::writerLoop() {
         stalls_.writerIdle += now() - w0;
         if (error_ || drop_ || !rendered_.count(nextWrite_)) return;  // an error, an abort, or all written
         auto it = rendered_.find(nextWrite_);
-        img = std::move(it->second);
+        frame = std::move(it->second);
         rendered_.erase(it);
       }
       const double t0 = now();
-      video_->write(img);
+      video_->write(frame.image);
       const double t1 = now();
       {
         std::lock_guard<std::mutex> lock(mutex_);
         encodeSeconds_ += t1 - t0;
         stalls_.pipeWrite += t1 - t0;
         ++nextWrite_;
+        if (o_.progress) progress(nextWrite_, frame.frameCount, frame.time);
       }
       wake_.notify_all();
     }
@@ -380,6 +383,8 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   // The renderer's overlay font is fixed (150 % scale, ~25 px a line): below 240 px of height
   // four lines would cover the picture, so small previews go without.
   if (o_.height >= kMinOverlayHeight) job.overlay = overlayLines(info);
+  job.time = info.time;
+  job.frameCount = info.frameCount;
   recordSeconds_ += threadCpuSeconds() - c0;
   const double t1 = now();
   {
@@ -398,27 +403,26 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   waitSeconds_ += now() - t1;
   rethrowError();
   ++frames_;
-  if (o_.progress) progress(info, false);
 }
 
-void RenderSink::progress(const sim::FrameInfo& info, bool last) {
+void RenderSink::progress(long done, int frameCount, double simTime) {
   const double elapsed = now() - start_;
-  const double fps = elapsed > 0 ? frames_ / elapsed : 0.0;
-  const int total = std::max(info.frameCount, 1);
-  const int percent = std::min(100, frames_ * 100 / total);
+  const double fps = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const int total = std::max(frameCount, 1);
+  const int count = static_cast<int>(done);
+  const int percent = std::min(100, count * 100 / total);
   if (tty_) {
-    if (!last && elapsed - lastDraw_ < 0.1 && frames_ < total) return;
+    if (elapsed - lastDraw_ < 0.1 && count < total) return;
     lastDraw_ = elapsed;
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
     std::fprintf(stderr, "\rrender [%s%s] %3d%%  %d/%d frames  t = %.1f s  %.1f frames/s", std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, '.').c_str(), percent, frames_, total, info.time, fps);
-    if (last) std::fputc('\n', stderr);
+                 std::string(kWidth - filled, '.').c_str(), percent, count, total, simTime, fps);
     std::fflush(stderr);
-  } else if (last || percent / 10 != lastPercent_ / 10) {
+  } else if (percent / 10 != lastPercent_ / 10) {
     lastPercent_ = percent;
-    std::fprintf(stderr, "render: %d/%d frames (%d%%), t = %.1f s, %.1f frames/s\n", frames_, total, percent,
-                 info.time, fps);
+    std::fprintf(stderr, "render: %d/%d frames (%d%%), t = %.1f s, %.1f frames/s\n", count, total, percent, simTime,
+                 fps);
   }
 }
 

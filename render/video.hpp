@@ -154,10 +154,19 @@ class RenderSink : public sim::FrameSink {
     int index = 0;  // the executor's frame index: the PNG's name
     FrameScene scene;
     std::vector<std::string> overlay;
+    double time = 0;     // simulated time (progress)
+    int frameCount = 0;  // frames of the whole run (progress)
     size_t bytes() const;  // memory the queued job holds
   };
+  struct Rendered {
+    Image image;
+    double time = 0;
+    int frameCount = 0;
+  };
   void start(const sim::FrameInfo& info);  // first frame: model copy, render and writer threads
-  void progress(const sim::FrameInfo& info, bool last);
+  // Frames done (in the video, or rendered without one) of `total`; mutex_ held. Shows what is
+  // finished, not what is recorded: the physics runs ahead of the renders.
+  void progress(long done, int total, double simTime);
   void renderLoop(int thread);
   void writerLoop();
   void fail(std::exception_ptr e);  // first error wins; wakes everybody
@@ -181,7 +190,7 @@ class RenderSink : public sim::FrameSink {
   mutable std::mutex mutex_;
   std::condition_variable wake_;      // any change: a job, a finished frame, room, stop, error
   std::deque<Job> todo_;              // recorded, not yet rendered
-  std::map<long, Image> rendered_;    // rendered, waiting for the video (by seq)
+  std::map<long, Rendered> rendered_; // rendered, waiting for the video (by seq)
   long nextSeq_ = 0;                  // next seq frame() gives out
   long nextWrite_ = 0;                // next seq the writer passes on
   long maxInFlight_ = 2;              // images: a render thread takes seq only if seq - nextWrite_ < this
