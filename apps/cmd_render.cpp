@@ -1,5 +1,5 @@
 // `tangle render DIR [--size WxH] [--fps N] [--camera NAME] [--quality draft|default|high]
-// [--render-threads N] [--shadow-size N] [--samples N] [--reflection on|off] [--smooth-edges on|off]`:
+// [--render-threads N] [--record-ahead-mb M] [--shadow-size N] [--samples N] [--reflection on|off] [--smooth-edges on|off]`:
 // re-run a solved plan through the physics (DIR/plan.json on DIR/scene.xml) and film it:
 // DIR/frames/frame_NNNNN.png, DIR/video.mp4, the verdict DIR/execution.json and the frame rate
 // and CPU per stage DIR/render.json. The video is written either way; exit 1 when the verdict
@@ -41,6 +41,7 @@ struct RenderArgs {
   std::string camera;
   std::string quality = "default";
   int renderThreads = 0;
+  double recordAheadMb = static_cast<double>(render::kDefaultRecordAheadBytes >> 20);
   // Knobs of the preset overridden (docs/rendering.md's sweep).
   std::optional<int> shadowSize, samples;
   std::optional<bool> reflection, smoothEdges;
@@ -185,6 +186,7 @@ int runRender(const RenderArgs& a) {
   ro.fps = a.fps;
   ro.quality = quality;
   ro.renderThreads = a.renderThreads;
+  ro.recordAheadBytes = static_cast<size_t>(a.recordAheadMb * 1048576.0);
   ro.where = l.scene;
   // --camera, else the scenario's camera, else the scene's close-up camera if it has one, else
   // the free default.
@@ -261,6 +263,13 @@ int runRender(const RenderArgs& a) {
               "readPixels %.1f, smoothing %.1f, PNG %.1f, encode (ffmpeg) %.1f\n",
               ms * sink.recordSeconds(), ms * st.upload, ms * st.draw, ms * st.overlay, ms * st.readPixels,
               ms * st.smoothing, ms * sink.pngCpuSeconds(), ms * ffmpegCpu);
+  const render::RenderSink::Stalls stalls = sink.stalls();
+  std::printf("stalls, wall ms per frame: physics blocked on the scene queue %.1f (peak %.0f MB), render threads "
+              "idle %.1f, blocked on the writer %.1f (start-up %.1f s), writer waiting for the next frame %.1f, pipe to "
+              "ffmpeg %.1f, ffmpeg close %.2f s; 2-core bound %.1f frames/s\n",
+              ms * stalls.physicsBlocked, sink.peakRecordedBytes() / 1048576.0, ms * stalls.renderIdle,
+              ms * stalls.renderBlocked, stalls.renderStartup, ms * stalls.writerIdle, ms * stalls.pipeWrite,
+              stalls.close, cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0);
   nlohmann::json stats = {
       {"frames", sink.frames()},
       {"width", ro.width},
@@ -272,6 +281,9 @@ int runRender(const RenderArgs& a) {
         {"samples", quality.samples},
         {"smooth_edges", quality.smoothEdges},
         {"reflection", quality.reflection},
+        {"slices", quality.slices},
+        {"stacks", quality.stacks},
+        {"box_quads", quality.boxQuads},
         {"x264_preset", quality.x264Preset}}},
       {"render_threads", sink.renderThreads()},
       {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""},
@@ -291,6 +303,17 @@ int runRender(const RenderArgs& a) {
         {"other_threads", ms * (cpu - physicsCpu - renderCpu)},
         {"ffmpeg", ms * ffmpegCpu}}},
       {"physics_wait_ms_per_frame", ms * sink.waitSeconds()},
+      // Wall ms per frame each stage spends idle or blocked (docs/rendering.md, "Stalls").
+      {"stalls_ms_per_frame",
+       {{"physics_blocked_on_scene_queue", ms * stalls.physicsBlocked},
+        {"render_threads_idle", ms * stalls.renderIdle},
+        {"render_threads_blocked_on_writer", ms * stalls.renderBlocked},
+        {"render_threads_startup", ms * stalls.renderStartup},
+        {"writer_idle", ms * stalls.writerIdle},
+        {"pipe_write", ms * stalls.pipeWrite},
+        {"ffmpeg_close", ms * stalls.close}}},
+      {"record_ahead", {{"frames", sink.recordAheadFrames()}, {"peak_mb", sink.peakRecordedBytes() / 1048576.0}}},
+      {"two_core_bound_fps", cpu + ffmpegCpu > 0 ? 2.0 * n / (cpu + ffmpegCpu) : 0.0},
   };
   writeJson((fs::path(a.dir) / "render.json").string(), stats);
   return r.passed ? 0 : 1;  // the video is written either way: a failed run is worth watching
@@ -323,6 +346,10 @@ void addRenderCommands(CLI::App& app) {
                          std::to_string(render::kMaxRenderThreads) + ")")
       ->capture_default_str()
       ->check(CLI::Range(0, render::kMaxRenderThreads));
+  render->add_option("--record-ahead-mb", a->recordAheadMb,
+                     "recorded scenes the physics may run ahead of the renders (MB; 0: lockstep, one scene)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 4096.0));
   render->add_option("--shadow-size", a->shadowSize, "override the preset: shadow-map texels per side (0: no shadows)")
       ->check(CLI::Range(0, 8192));
   render->add_option("--samples", a->samples, "override the preset: multisamples per pixel (0: none)")

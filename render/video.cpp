@@ -157,6 +157,13 @@ int defaultRenderThreads() {
   return std::clamp(static_cast<int>(cores), 1, kMaxRenderThreads);
 }
 
+size_t RenderSink::Job::bytes() const {
+  size_t n = sizeof(Job) + scene.geoms.capacity() * sizeof(mjvGeom) +
+             (scene.skinvert.capacity() + scene.skinnormal.capacity()) * sizeof(float);
+  for (const std::string& line : overlay) n += line.capacity();
+  return n;
+}
+
 RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   if (o_.renderThreads < 0 || o_.renderThreads > kMaxRenderThreads)
     throw InputError("render threads", "", "must be 0 (one per core) to " + std::to_string(kMaxRenderThreads) +
@@ -166,8 +173,9 @@ RenderSink::RenderSink(RenderSinkOptions options) : o_(std::move(options)) {
   if (!o_.framesDir.empty()) std::filesystem::create_directories(o_.framesDir);
   if (!o_.videoPath.empty())
     video_ = std::make_unique<VideoWriter>(o_.videoPath, o_.width, o_.height, o_.fps, o_.quality.x264Preset);
-  // Frames between frame() and the video: two per render thread (one rendering, one waiting) and
-  // two for the writer, at most 64 MB of pixels (but at least one per render thread and one more).
+  // Images rendering or rendered and not yet in the video: two per render thread (one rendering,
+  // one waiting) and two for the writer, at most 64 MB of pixels (but at least one per render
+  // thread and one more).
   constexpr size_t kMaxPipelineBytes = size_t{64} << 20;
   const size_t frameBytes = static_cast<size_t>(o_.width) * static_cast<size_t>(o_.height) * 3;
   const long byBytes = static_cast<long>(kMaxPipelineBytes / std::max<size_t>(frameBytes, 1));
@@ -199,6 +207,7 @@ void RenderSink::fail(std::exception_ptr e) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) error_ = e;
     todo_.clear();
+    recordedBytes_ = 0;
     rendered_.clear();
   }
   wake_.notify_all();
@@ -228,6 +237,7 @@ void RenderSink::rethrowError() {
 
 void RenderSink::renderLoop(int /*thread*/) {
   try {
+    const double s0 = now();
     OffscreenRenderer renderer(renderModel_.get(), o_.width, o_.height, o_.where, o_.quality);
     {
       // No thread renders until every context is made (mjr_makeContext reloads MuJoCo's
@@ -236,15 +246,28 @@ void RenderSink::renderLoop(int /*thread*/) {
       ++ready_;
       wake_.notify_all();
       wake_.wait(lock, [this] { return ready_ == threads_ || error_ || drop_; });
+      stalls_.renderStartup += now() - s0;
     }
     for (;;) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        const double w0 = now();
         wake_.wait(lock, [this] { return !todo_.empty() || stop_ || error_; });
+        stalls_.renderIdle += now() - w0;
         if (error_ || drop_ || todo_.empty()) return;  // an error, an abort, or nothing left
+        // The next frame in order is always inside the window (it is rendered, rendering, or
+        // the front of todo_), so this wait ends.
+        const double w1 = now();
+        wake_.wait(lock, [this] {
+          return todo_.empty() || todo_.front().seq - nextWrite_ < maxInFlight_ || error_ || drop_;
+        });
+        stalls_.renderBlocked += now() - w1;
+        if (error_ || drop_) return;
+        if (todo_.empty()) continue;  // another thread took it
         job = std::move(todo_.front());
         todo_.pop_front();
+        recordedBytes_ -= job.bytes();
       }
       const double t0 = threadCpuSeconds();
       Image img = renderer.render(job.scene, job.overlay);
@@ -261,10 +284,12 @@ void RenderSink::renderLoop(int /*thread*/) {
         renderCpuSeconds_ += t1 - t0;
         stages_ += renderer.lastTimes();
         pngCpuSeconds_ += t2 - t1;
-        if (video_)
-          rendered_.emplace(job.seq, std::move(img));
-        else
+        if (video_) {
+          rendered_.emplace(job.seq, Rendered{std::move(img), job.time, job.frameCount});
+        } else {
           ++nextWrite_;  // nothing to keep in order: the frame is done
+          if (o_.progress) progress(nextWrite_, job.frameCount, job.time);
+        }
       }
       wake_.notify_all();
     }
@@ -276,24 +301,28 @@ void RenderSink::renderLoop(int /*thread*/) {
 void RenderSink::writerLoop() {
   try {
     for (;;) {
-      Image img;
+      Rendered frame;
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        const double w0 = now();
         wake_.wait(lock, [this] {
           return rendered_.count(nextWrite_) || error_ || drop_ || (stop_ && nextWrite_ == nextSeq_);
         });
+        stalls_.writerIdle += now() - w0;
         if (error_ || drop_ || !rendered_.count(nextWrite_)) return;  // an error, an abort, or all written
         auto it = rendered_.find(nextWrite_);
-        img = std::move(it->second);
+        frame = std::move(it->second);
         rendered_.erase(it);
       }
       const double t0 = now();
-      video_->write(img);
+      video_->write(frame.image);
       const double t1 = now();
       {
         std::lock_guard<std::mutex> lock(mutex_);
         encodeSeconds_ += t1 - t0;
+        stalls_.pipeWrite += t1 - t0;
         ++nextWrite_;
+        if (o_.progress) progress(nextWrite_, frame.frameCount, frame.time);
       }
       wake_.notify_all();
     }
@@ -317,6 +346,23 @@ double RenderSink::pngCpuSeconds() const {
   return pngCpuSeconds_;
 }
 
+RenderSink::Stalls RenderSink::stalls() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Stalls s = stalls_;
+  s.physicsBlocked = waitSeconds_;
+  return s;
+}
+
+size_t RenderSink::peakRecordedBytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return peakRecordedBytes_;
+}
+
+size_t RenderSink::recordAheadFrames() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return maxRecorded_;
+}
+
 double RenderSink::encodeSeconds() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return encodeSeconds_;
@@ -337,13 +383,19 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   // The renderer's overlay font is fixed (150 % scale, ~25 px a line): below 240 px of height
   // four lines would cover the picture, so small previews go without.
   if (o_.height >= kMinOverlayHeight) job.overlay = overlayLines(info);
+  job.time = info.time;
+  job.frameCount = info.frameCount;
   recordSeconds_ += threadCpuSeconds() - c0;
   const double t1 = now();
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [this] { return nextSeq_ - nextWrite_ < maxInFlight_ || error_; });
+    if (nextSeq_ == 0)  // the first scene sizes the queue (later ones differ by a few geoms)
+      maxRecorded_ = std::max<size_t>(1, o_.recordAheadBytes / std::max<size_t>(job.bytes(), 1));
+    wake_.wait(lock, [this] { return todo_.size() < maxRecorded_ || error_; });
     if (!error_) {
       job.seq = nextSeq_++;
+      recordedBytes_ += job.bytes();
+      peakRecordedBytes_ = std::max(peakRecordedBytes_, recordedBytes_);
       todo_.push_back(std::move(job));
     }
   }
@@ -351,27 +403,26 @@ void RenderSink::frame(const sim::FrameInfo& info) {
   waitSeconds_ += now() - t1;
   rethrowError();
   ++frames_;
-  if (o_.progress) progress(info, false);
 }
 
-void RenderSink::progress(const sim::FrameInfo& info, bool last) {
+void RenderSink::progress(long done, int frameCount, double simTime) {
   const double elapsed = now() - start_;
-  const double fps = elapsed > 0 ? frames_ / elapsed : 0.0;
-  const int total = std::max(info.frameCount, 1);
-  const int percent = std::min(100, frames_ * 100 / total);
+  const double fps = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const int total = std::max(frameCount, 1);
+  const int count = static_cast<int>(done);
+  const int percent = std::min(100, count * 100 / total);
   if (tty_) {
-    if (!last && elapsed - lastDraw_ < 0.1 && frames_ < total) return;
+    if (elapsed - lastDraw_ < 0.1 && count < total) return;
     lastDraw_ = elapsed;
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
     std::fprintf(stderr, "\rrender [%s%s] %3d%%  %d/%d frames  t = %.1f s  %.1f frames/s", std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, '.').c_str(), percent, frames_, total, info.time, fps);
-    if (last) std::fputc('\n', stderr);
+                 std::string(kWidth - filled, '.').c_str(), percent, count, total, simTime, fps);
     std::fflush(stderr);
-  } else if (last || percent / 10 != lastPercent_ / 10) {
+  } else if (percent / 10 != lastPercent_ / 10) {
     lastPercent_ = percent;
-    std::fprintf(stderr, "render: %d/%d frames (%d%%), t = %.1f s, %.1f frames/s\n", frames_, total, percent,
-                 info.time, fps);
+    std::fprintf(stderr, "render: %d/%d frames (%d%%), t = %.1f s, %.1f frames/s\n", count, total, percent, simTime,
+                 fps);
   }
 }
 
@@ -383,6 +434,7 @@ void RenderSink::finish() {
     video_->close();
     std::lock_guard<std::mutex> lock(mutex_);
     encodeSeconds_ += now() - t0;
+    stalls_.close += now() - t0;
   }
   if (firstFrame_ >= 0) wallSeconds_ = now() - firstFrame_;
   if (o_.progress && tty_ && frames_ > 0) std::fputc('\n', stderr);

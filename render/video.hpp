@@ -55,6 +55,9 @@ class VideoWriter {
   std::unique_ptr<SigpipeGuard> sigpipe_;
 };
 
+// RenderSinkOptions::recordAheadBytes by default (docs/rendering.md, "Record ahead").
+constexpr size_t kDefaultRecordAheadBytes = size_t{192} << 20;
+
 struct RenderSinkOptions {
   int width = 640, height = 480;
   double fps = 30;              // must equal the executor's ExecOptions::frameRate
@@ -65,6 +68,12 @@ struct RenderSinkOptions {
   std::string videoPath;        // "" = no video
   bool progress = true;         // progress on stderr (bar on a terminal, lines otherwise)
   std::string where = "model";  // names the model in errors
+  // Recorded scenes waiting for a render thread, at most this many bytes (at least one scene):
+  // the physics thread runs ahead of the renders by up to this much, so a slow stretch of
+  // physics (contacts, a replan) does not starve the render threads. A TakeOut frame's scene is
+  // ~25 KB, so the default holds ~7000 frames (a CenterHook video whole); 0 keeps the physics in
+  // lockstep with the renders (one scene waiting).
+  size_t recordAheadBytes = kDefaultRecordAheadBytes;
   // Called on the render thread right after frame `frameIndex` is drawn (tests use it to make
   // frames finish out of order).
   std::function<void(int frameIndex)> afterRender;
@@ -91,8 +100,9 @@ std::vector<std::string> overlayLines(const sim::FrameInfo& info);
 // Threads: the calling thread only steps the physics and records scenes (mjv_updateScene).
 // Render threads take frames in turn; the pipe to ffmpeg is fed by one writer thread, strictly
 // in frame order (frames finished early wait for the ones before them). At most a few frames
-// (<= 64 MB of pixels, 2 per render thread + 2) are between frame() and the video, then
-// frame() blocks. An error on any thread (a PNG that cannot be written, ffmpeg gone, a GL
+// (<= 64 MB of pixels, 2 per render thread + 2) are rendered or rendering and not yet in the
+// video (then the render threads wait for the writer); recorded scenes queue up to
+// recordAheadBytes (then frame() blocks). An error on any thread (a PNG that cannot be written, ffmpeg gone, a GL
 // failure) is thrown by the next frame() or by finish(), with its original type.
 class RenderSink : public sim::FrameSink {
  public:
@@ -119,15 +129,44 @@ class RenderSink : public sim::FrameSink {
   double waitSeconds() const { return waitSeconds_; }
   double wallSeconds() const { return wallSeconds_; }
 
+  // Where the pipeline stalls, wall seconds summed over frames (docs/rendering.md, "Stalls"):
+  // render threads idle for want of a recorded scene (summed over the threads, start-up wait for
+  // the other contexts apart), the writer idle for want of the next frame in order, and the
+  // writer blocked in the pipe to ffmpeg (x264 slower than the frames come). waitSeconds() is
+  // the physics thread blocked on the in-flight cap.
+  struct Stalls {
+    double physicsBlocked = 0;  // = waitSeconds()
+    double renderIdle = 0;      // render threads waiting for a scene (sum over threads)
+    double renderBlocked = 0;   // render threads waiting for the writer (the image window full)
+    double renderStartup = 0;   // render threads making their contexts and waiting for the others
+    double writerIdle = 0;      // writer waiting for the next in-order frame
+    double pipeWrite = 0;       // writer blocked writing a frame to ffmpeg
+    double close = 0;           // finish(): ffmpeg flushing its last frames
+  };
+  Stalls stalls() const;
+  // Most bytes of recorded scenes queued at once, and how many scenes the queue holds.
+  size_t peakRecordedBytes() const;
+  size_t recordAheadFrames() const;
+
  private:
   struct Job {
     long seq = 0;  // order of arrival: the video's order
     int index = 0;  // the executor's frame index: the PNG's name
     FrameScene scene;
     std::vector<std::string> overlay;
+    double time = 0;     // simulated time (progress)
+    int frameCount = 0;  // frames of the whole run (progress)
+    size_t bytes() const;  // memory the queued job holds
+  };
+  struct Rendered {
+    Image image;
+    double time = 0;
+    int frameCount = 0;
   };
   void start(const sim::FrameInfo& info);  // first frame: model copy, render and writer threads
-  void progress(const sim::FrameInfo& info, bool last);
+  // Frames done (in the video, or rendered without one) of `total`; mutex_ held. Shows what is
+  // finished, not what is recorded: the physics runs ahead of the renders.
+  void progress(long done, int total, double simTime);
   void renderLoop(int thread);
   void writerLoop();
   void fail(std::exception_ptr e);  // first error wins; wakes everybody
@@ -151,14 +190,17 @@ class RenderSink : public sim::FrameSink {
   mutable std::mutex mutex_;
   std::condition_variable wake_;      // any change: a job, a finished frame, room, stop, error
   std::deque<Job> todo_;              // recorded, not yet rendered
-  std::map<long, Image> rendered_;    // rendered, waiting for the video (by seq)
+  std::map<long, Rendered> rendered_; // rendered, waiting for the video (by seq)
   long nextSeq_ = 0;                  // next seq frame() gives out
   long nextWrite_ = 0;                // next seq the writer passes on
-  long maxInFlight_ = 2;              // seq - nextWrite_ bound
+  long maxInFlight_ = 2;              // images: a render thread takes seq only if seq - nextWrite_ < this
+  size_t maxRecorded_ = 1;            // scenes in todo_ (from recordAheadBytes and the first scene's size)
+  size_t recordedBytes_ = 0, peakRecordedBytes_ = 0;  // todo_'s scenes (now, most)
   int ready_ = 0;                     // render threads with their GL context made
   bool stop_ = false, drop_ = false;
   std::exception_ptr error_;
   double renderCpuSeconds_ = 0, pngCpuSeconds_ = 0, encodeSeconds_ = 0;
+  Stalls stalls_;
   RenderStageTimes stages_;
   std::vector<std::thread> renderers_;
   std::thread writer_;
