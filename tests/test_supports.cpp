@@ -134,3 +134,35 @@ TEST(Supports, ScenarioSupportWordIsChecked) {
   EXPECT_NE(log.find("hovering"), std::string::npos) << log;
   fs::remove_all(dir);
 }
+
+// CenterHook's settled start is wedged between the bridge and the holes' lower edges (turned
+// 1.13 rad as it fell): no translation and no way back along its fall clears it, a small turn
+// with a translation does (docs/physics.md). The solve must get past the free-pose search.
+TEST(Supports, AWedgedStartIsFreedByATurn) {
+  const fs::path out = tmpDir("wedged");
+  std::string log;
+  const int rc = solve(src("scenarios/centerhook.yaml"), "--seed 1 --support real,fixture", out, log);
+  EXPECT_NE(rc, 2) << log;
+  EXPECT_EQ(log.find("ring.start"), std::string::npos) << log;
+  const json report = readJson(out / "report.json");
+  const json& st = report.at("supports").at("start");
+  EXPECT_GT(st.at("turned_rad").get<double>(), 1.0);
+  const json& settled = st.at("settled");
+  const json& free = st.at("free");
+  const Eigen::Quaterniond qs(settled[3].get<double>(), settled[4].get<double>(), settled[5].get<double>(),
+                              settled[6].get<double>());
+  const Eigen::Quaterniond qf(free[3].get<double>(), free[4].get<double>(), free[5].get<double>(), free[6].get<double>());
+  const double turn = qs.angularDistance(qf);
+  EXPECT_GT(turn, 0.01);
+  EXPECT_LT(turn, 0.3 + 1e-6);
+  EXPECT_GT(st.at("lift_m").get<double>(), 0.0);
+  EXPECT_LT((pos(free) - pos(settled)).norm(), 0.04 + 1e-6);
+  if (report.at("success").get<bool>()) {
+    const auto r = plancheck::validate(out.string(), [](int a0, int b0, int a1, int b1) {
+      return testutil::topologyOf("centerhook", a0, b0, a1, b1);
+    }, 0.0);
+    EXPECT_TRUE(r.ok) << r.summary();
+  }
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}

@@ -222,8 +222,41 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
       return;
     }
   }
+  // Wedged (CenterHook's start lies between the bridge and the holes' lower edges): small turns
+  // about the ring's own axes, each with the translations above, nearest first (ring-point
+  // travel: |dp| + radius * angle; ties in the listed order), the lift a straight line.
+  struct Candidate {
+    double travel;
+    sim::Pose pose;
+  };
+  std::vector<Candidate> turned;
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  const int turns = static_cast<int>(std::lround(kMaxLiftTurn / kLiftTurnStep));
+  for (int a = 1; a <= turns; ++a)
+    for (const Eigen::Vector3d& axis : axes)
+      for (const double sign : {1.0, -1.0}) {
+        const double angle = sign * a * kLiftTurnStep;
+        const Eigen::Quaterniond qt = (end.settled.q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis))).normalized();
+        for (int k = 0; k <= steps; ++k)
+          for (const Eigen::Vector3d& dir : dirs) {
+            if (dir.dot(up) < -1e-9 || (k == 0 && &dir != &dirs[0])) continue;
+            turned.push_back({k * kLiftStep + radius * a * kLiftTurnStep, {end.settled.p + (k * kLiftStep) * dir, qt}});
+          }
+      }
+  std::stable_sort(turned.begin(), turned.end(), [](const Candidate& x, const Candidate& y) { return x.travel < y.travel; });
+  for (const Candidate& c : turned)
+    if (clearForPlanning(c.pose) && liftKeepsRule(c.pose)) {
+      end.free = c.pose;
+      end.lift = c.travel;
+      end.way = straightLine(end.settled, c.pose, kLiftStep, radius);
+      if (std::getenv("TANGLE_DEBUG"))
+        std::fprintf(stderr, "free pose for %s: turned %.3f rad, moved %.1f mm\n", field.c_str(),
+                     sim::angleBetween(end.settled.q, c.pose.q), (c.pose.p - end.settled.p).norm() * 1e3);
+      return;
+    }
   throw InputError(where, field, "the ring rests where neither a translation up to " + mm(kMaxLift) +
-                                     " nor the way back along its fall gives it the planner's clearance (0.5 mm) "
+                                     ", nor one with a turn up to " + std::to_string(kMaxLiftTurn).substr(0, 4) +
+                                     " rad, nor the way back along its fall gives it the planner's clearance (0.5 mm) "
                                      "keeping to its support");
 }
 

@@ -24,6 +24,10 @@ inline constexpr double kMaxSettleTravel = 0.10;
 // The free pose: translations of the settled pose in these steps up to kMaxLift.
 inline constexpr double kLiftStep = 0.0005;
 inline constexpr double kMaxLift = 0.04;
+// A wedged ring (no translation frees it): turns about its own axes in these steps up to
+// kMaxLiftTurn, each combined with the translations (CenterHook's start: docs/physics.md).
+inline constexpr double kLiftTurnStep = 0.05;  // rad
+inline constexpr double kMaxLiftTurn = 0.3;    // rad
 // A lift / set-down lets the ring touch its support this much deeper than it rests.
 inline constexpr double kSupportDepthSlack = 0.00025;
 }  // namespace support_tuning
@@ -53,7 +57,8 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
 // The nearest pose with the planner's clearance (level 1's world and level 2's follow check with
 // the robot at `robotStart`), translating the settled pose along the card's +y, then other
 // directions, in kLiftStep up to kMaxLift, whose straight line from the settled pose keeps the
-// lift's rule; else the first such pose back along the way physics took it (the fall, reversed).
+// lift's rule; else the first such pose back along the way physics took it (the fall, reversed);
+// else the nearest turn (kLiftTurnStep .. kMaxLiftTurn about the ring's axes) with a translation.
 // Fills end.free, end.way and end.lift. Throws InputError(scenarioPath, field, ...) when none.
 void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart,
                   const std::string& scenarioPath, const std::string& field);
