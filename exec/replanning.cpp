@@ -76,10 +76,20 @@ void Replanning::splice(plan::Plan& p, const plan::Plan& fresh, double t, size_t
   p.graspSwitches += fresh.graspSwitches;
   // A resting end's marks: the lift keeps what was played of it, the drop moves to the new end
   // (the replan ends at the same free goal, SolveContext::setRingGoal).
+  // A replan made during the lift lifts the rest of the way (its own lift mark, from its first
+  // sample, to the same free pose): the played lift goes on into it.
   const int last = static_cast<int>(p.samples.size()) - 1;
   for (plan::SupportContact& c : p.supportContacts) {
-    if (c.segment == "drop") c.from = c.to = last;
-    else c.to = std::min(c.to, static_cast<int>(seg));
+    if (c.segment == "drop") {
+      c.from = c.to = last;
+      continue;
+    }
+    c.to = std::min(c.to, static_cast<int>(seg));
+    for (const plan::SupportContact& f : fresh.supportContacts)
+      if (f.segment == "lift" && c.to == static_cast<int>(seg)) {
+        c.to = static_cast<int>(seg) + 1 + f.to;
+        c.maxDepth = std::max(c.maxDepth, f.maxDepth);
+      }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "planner/manipulation/supports.hpp"
 #include "planner/world/manip_world.hpp"
 #include "planner/object/ring_world.hpp"
 #include "planner/object/roadmap.hpp"
@@ -22,6 +23,10 @@ class SolveContext {
   const SceneModels& models() const { return models_; }
   // A resting goal's free pose (card frame): the goal of this solve's replans.
   void setRingGoal(const sim::Pose& inCard) { models_.setRingGoal(inCard); }
+  // A resting start's settle and free pose: a replan from a ring still on its support (during
+  // the lift) lifts it to the same free pose under the same rule (solveFromState).
+  void setRestingStart(const RestingEnd& e) { restingStart_ = e; }
+  const std::optional<RestingEnd>& restingStart() const { return restingStart_; }
   // Static scene bodies for level 1's world only; before the first ringWorld call.
   void addObjectExtras(const std::string& worldbodyXml) { models_.addObjectExtras(worldbodyXml); }
 
@@ -48,6 +53,7 @@ class SolveContext {
   std::shared_ptr<Roadmap> roadmap_;
   Worlds<RingWorld> ring_;
   Worlds<ManipWorld> manip_;
+  std::optional<RestingEnd> restingStart_;
 };
 
 }  // namespace tangle::planner

@@ -204,6 +204,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   if (goal.resting) ends.ringGoal = goal.free;
   checkScenarioPoses(ends, *rw);
   if (goal.resting) context->setRingGoal(goal.free);
+  if (start.resting) context->setRestingStart(start);
   RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
   if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
   // The path: lift + level 1 + set-down, each joined at its free pose.
@@ -254,11 +255,35 @@ SolveResult solveFromState(SolveContext& ctx, const sim::Pose& card, const Resum
                         std::to_string(w->model()->nq),
                     FailedPhase::Input);
   // Level 1 from the ring's current pose, in the frame of the (current) card.
-  const sim::Pose ringNow = w->puzzle().ringPose(st.qpos);
+  const sim::Pose ringNow = w->cardPose().inverse() * w->puzzle().ringPose(st.qpos);
+  // A ring still on its resting start's support (the replan came during the lift): the rest of
+  // the lift, a straight line to the start's free pose under the lift's rule (level 2's follow
+  // check), then level 1 from there.
+  const std::optional<RestingEnd>& resting = ctx.restingStart();
+  const std::shared_ptr<const RingWorld> rw = ctx.ringWorld(&card);
+  const bool lifting = resting && !rw->isValid(ringNow);
   RingQueryResult ring;
-  if (!run.ringPath(ctx, &card, o, w->cardPose().inverse() * ringNow, false, ring)) return run.res;
-  return levelTwo(run, s, *w, ring.path, o, st.hold,
-                  [&st](Search& search, SearchFailure& why) { return search.resume(st, why); });
+  if (!run.ringPath(ctx, &card, o, lifting ? resting->free : ringNow, false, ring)) return run.res;
+  if (!lifting)
+    return levelTwo(run, s, *w, ring.path, o, st.hold,
+                    [&st](Search& search, SearchFailure& why) { return search.resume(st, why); });
+  std::vector<sim::Pose> path = straightLine(ringNow, resting->free, support_tuning::kLiftStep, rw->ringRadius());
+  path.pop_back();
+  SupportSegments seg;
+  seg.liftDepth = resting->depth + support_tuning::kSupportDepthSlack;
+  seg.liftEnd = static_cast<int>(path.size());
+  path.insert(path.end(), ring.path.begin(), ring.path.end());
+  SolveResult r = levelTwo(run, s, *w, path, o, st.hold,
+                           [&st](Search& search, SearchFailure& why) { return search.resume(st, why); }, seg);
+  if (!r.success()) return r;
+  run.res = std::move(r);
+  RestingEnd from = *resting;
+  from.settled = ringNow;  // this plan's lift starts where the ring is now
+  run.markSupportContacts(run.worldPath(path, *w), seg, from, RestingEnd{}, *w);
+  if (searchDebug())
+    std::fprintf(stderr, "replan from the support: %d lift steps, %zu samples, lift mark to %d\n", seg.liftEnd,
+                 run.res.plan.samples.size(), run.res.plan.supportContacts.back().to);
+  return run.res;
 }
 
 }  // namespace tangle::planner
