@@ -166,3 +166,32 @@ TEST(Supports, AWedgedStartIsFreedByATurn) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+// TakeOut seed 2 from its settled start: while the grip centres the tube during the lift the ring
+// is 4.1 mm off the plan and the executor replans from a ring still touching the card. The replan
+// lifts the rest of the way to the same free pose under the lift's rule; the spliced plan's lift
+// mark runs on into it, and the validator re-checks the spliced plan at zero tolerance.
+TEST(Supports, AReplanDuringTheLiftLiftsTheRestOfTheWay) {
+  const fs::path out = tmpDir("replan");
+  std::string log;
+  ASSERT_EQ(solve(src("scenarios/takeout.yaml"), "--seed 2 --support real,fixture --execute", out, log), 0) << log;
+  const json exe = readJson(out / "execution.json");
+  EXPECT_TRUE(exe.at("passed").get<bool>()) << exe.at("reasons").dump();
+  ASSERT_GE(exe.at("replans").size(), 1u) << "the lift no longer triggers a replan; pick a run that does\n" << log;
+  EXPECT_TRUE(exe["replans"][0]["success"].get<bool>()) << exe["replans"][0].dump();
+  ASSERT_TRUE(fs::exists(out / "executed_plan.json"));
+  const json spliced = readJson(out / "executed_plan.json");
+  ASSERT_EQ(spliced.at("support_contacts").size(), 1u);
+  const json& lift = spliced["support_contacts"][0];
+  EXPECT_EQ(lift.at("segment"), "lift");
+  // The spliced plan on its own: its lift covers the played part and the replan's rest of it.
+  const fs::path check = out / "spliced";
+  fs::create_directories(check);
+  fs::copy_file(out / "scene.xml", check / "scene.xml");
+  std::ofstream(check / "plan.json") << spliced.dump();
+  const auto r = plancheck::validate(check.string(), takeoutTopology, 0.0);
+  EXPECT_TRUE(r.ok) << r.summary();
+  EXPECT_GT(lift.at("to").get<int>(), 0);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
