@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <set>
 #include <sstream>
 
+#include "planner/manipulation/search.hpp"  // searchDebug: the one TANGLE_DEBUG switch
 #include "sim/error.hpp"
 
 namespace tangle::planner {
@@ -171,7 +171,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
     }
     return true;
   };
-  if (std::getenv("TANGLE_DEBUG")) {
+  if (searchDebug()) {
     const auto c = ring.check(end.settled);
     std::fprintf(stderr, "free pose for %s: settled %s\n", field.c_str(), c.valid ? "clear" : ring.describe(c).c_str());
     for (const Eigen::Vector3d& dir : dirs)
@@ -208,7 +208,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
       keeps = w.checkFollow(q, std::nullopt, false, depth).valid;
     }
     if (!keeps) {  // the way back goes deeper into the support than the rest pose
-      if (std::getenv("TANGLE_DEBUG"))
+      if (searchDebug())
         std::fprintf(stderr, "free pose for %s: the fall, reversed, leaves the lift's rule after %.1f mm (pose %zu of %zu)\n",
                      field.c_str(), travel * 1e3, k, end.fall.size());
       break;
@@ -249,7 +249,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
       end.free = c.pose;
       end.lift = c.travel;
       end.way = straightLine(end.settled, c.pose, kLiftStep, radius);
-      if (std::getenv("TANGLE_DEBUG"))
+      if (searchDebug())
         std::fprintf(stderr, "free pose for %s: turned %.3f rad, moved %.1f mm\n", field.c_str(),
                      sim::angleBetween(end.settled.q, c.pose.q), (c.pose.p - end.settled.p).norm() * 1e3);
       return;
