@@ -34,6 +34,7 @@ struct SolveArgs {
   std::string size = "640x480";
   std::string grasp = "friction";
   std::string support;  // "" = the scenario's; WORD or START,GOAL
+  std::string grasps;   // "" = the scenario's planning.grasps (or its supports' choice)
   std::vector<std::string> disturb;
   double replanTimeLimit = -1;  // <= 0: the scenario's time limit
 };
@@ -99,6 +100,7 @@ int run(const SolveArgs& a) {
     s.goalSupport = comma == std::string::npos ? s.startSupport
                                                : planner::parseSupport(a.support.substr(comma + 1), "command line", "--support");
   }
+  if (!a.grasps.empty()) s.graspSet = plan::parseName<plan::GraspSet>(a.grasps, "command line", "--grasps");
   std::filesystem::create_directories(a.out);
   o.seed = a.seed;
   // OMPL draws every planner's RNG seed from one process-wide generator: seed it once, here,
@@ -139,6 +141,9 @@ void addSolveCommand(CLI::App& app) {
   cmd->add_option("--support", a->support,
                   "real|fixture, or START,GOAL (e.g. real,fixture): how the ring is held when no gripper holds it, "
                   "overriding the scenario's ring.support (docs/physics.md)");
+  cmd->add_option("--grasps", a->grasps,
+                  "paper|faces: what a flipped grasp is, overriding planning.grasps (default: faces when an end "
+                  "rests on a real support, else paper; docs/manipulation.md)");
   cmd->add_flag("--execute", a->execute, "play the plan in physics; writes DIR/execution.json, exit 1 if it fails");
   cmd->add_option("--disturb", a->disturb,
                   "with --execute: \"t=T|frac=F,target=ring|card,dx=..,dy=..,dz=..\" (world offset, m) or "

@@ -60,6 +60,7 @@ json reportToJson(const SolveReport& r) {
           {"problem", r.problem},
           {"seed", r.seed},
           {"strategy", name(r.strategy)},
+          {"grasp_set", name(r.graspSet)},
           {"time", timesToJson(r.time)}};
   addCounts(j, r);
   if (!r.supports.is_null()) j["supports"] = r.supports;
@@ -85,6 +86,8 @@ SolveReport parseReport(const json& j, const std::string& where) {
   if (seed < 1) throw InputError(where, "seed", "must be a positive integer");
   r.seed = static_cast<std::uint64_t>(seed);
   r.strategy = parseName<Strategy>(string(field(j, "strategy", "strategy"), where, "strategy"), where, "strategy");
+  if (j.contains("grasp_set"))  // (older reports: the paper's)
+    r.graspSet = parseName<GraspSet>(string(j["grasp_set"], where, "grasp_set"), where, "grasp_set");
   r.time = parseTimes(field(j, "time", "time"), where, "time");
   parseCounts(j, r, where, "");
   if (j.contains("supports")) {

@@ -25,6 +25,7 @@ struct SolveReport {
   std::string scenario, problem;              // the scenario file, the problem's name
   std::uint64_t seed = 1;
   Strategy strategy = Strategy::Lazy;
+  GraspSet graspSet = GraspSet::Paper;        // the grasp set level 2 used ("grasp_set")
   SolveTimes time;
   int armPlanningCalls = 0, graspSwitches = 0, graspsEvaluated = 0, backtracks = 0;
   long long samples = 0;

@@ -24,6 +24,7 @@ constexpr Words<Phase, 7> kPhase{"phase",
                                    {Phase::Rest, "rest"}}}};
 constexpr Words<EventType, 2> kEventType{"event type", {{{EventType::Grasp, "grasp"}, {EventType::Release, "release"}}}};
 constexpr Words<Support, 2> kSupport{"support", {{{Support::Fixture, "fixture"}, {Support::Resting, "resting"}}}};
+constexpr Words<GraspSet, 2> kGraspSet{"grasp set", {{{GraspSet::Paper, "paper"}, {GraspSet::Faces, "faces"}}}};
 constexpr Words<Strategy, 2> kStrategy{"strategy", {{{Strategy::Lazy, "lazy"}, {Strategy::Eager, "eager"}}}};
 constexpr Words<FailedPhase, 10> kFailedPhase{
     "failed phase",
@@ -38,6 +39,7 @@ constexpr const auto& wordsOf(Phase) { return kPhase; }
 constexpr const auto& wordsOf(EventType) { return kEventType; }
 constexpr const auto& wordsOf(Support) { return kSupport; }
 constexpr const auto& wordsOf(Strategy) { return kStrategy; }
+constexpr const auto& wordsOf(GraspSet) { return kGraspSet; }
 constexpr const auto& wordsOf(FailedPhase) { return kFailedPhase; }
 
 template <class E>
@@ -55,6 +57,7 @@ std::string_view name(Phase v) { return wordOf(v); }
 std::string_view name(EventType v) { return wordOf(v); }
 std::string_view name(Support v) { return wordOf(v); }
 std::string_view name(Strategy v) { return wordOf(v); }
+std::string_view name(GraspSet v) { return wordOf(v); }
 std::string_view name(FailedPhase v) { return wordOf(v); }
 
 template <class E>
@@ -92,6 +95,7 @@ TANGLE_PLAN_WORDS(Phase)
 TANGLE_PLAN_WORDS(EventType)
 TANGLE_PLAN_WORDS(Support)
 TANGLE_PLAN_WORDS(Strategy)
+TANGLE_PLAN_WORDS(GraspSet)
 TANGLE_PLAN_WORDS(FailedPhase)
 #undef TANGLE_PLAN_WORDS
 

@@ -17,6 +17,13 @@ enum class Phase { Approach, Grasp, Ring, Handoff, Release, Retreat, Rest };
 enum class EventType { Grasp, Release };
 // How the ring is held when no gripper holds it: welded to its fixture, or resting by contact.
 enum class Support { Fixture, Resting };
+// Which half-turn makes a grasp "flipped" (the paper's Fig. 6 says only "rotated 180 degrees on
+// an axis"). Paper: about the approach axis (the other wrist roll; the PR2's wrist roll is endless,
+// so it reaches what the regular grasp reaches). Faces: for aligned grasps about the tube, from the
+// ring's other face, the way to a ring lying against the card on one face (docs/physics.md);
+// sideways grasps as in Paper (turned about the tube the palm would sit inside the ring).
+enum class GraspSet { Paper, Faces };
+
 // Level 2's order of work: plan arms only for the chosen grasp (lazy) or for every feasible
 // candidate before ranking (eager, the paper's).
 enum class Strategy { Lazy, Eager };
@@ -34,6 +41,7 @@ std::string_view name(Phase v);
 std::string_view name(EventType v);
 std::string_view name(Support v);
 std::string_view name(Strategy v);
+std::string_view name(GraspSet v);
 std::string_view name(FailedPhase v);
 template <class E>
 std::string nameString(E v) {

@@ -25,6 +25,11 @@ std::string problemName(Problem p) {
   return "?";
 }
 
+GraspSet graspSetFor(const Scenario& s) {
+  if (s.graspSet) return *s.graspSet;
+  return s.startSupport == Support::Resting || s.goalSupport == Support::Resting ? GraspSet::Faces : GraspSet::Paper;
+}
+
 Support parseSupport(const std::string& word, const std::string& where, const std::string& field) {
   if (word == "real") return Support::Resting;
   if (word == "resting" || word == "fixture") return plan::parseName<Support>(word, where, field);
@@ -155,9 +160,10 @@ Scenario readScenario(const std::string& path, const YAML::Node& root) {
   if (ring["start_support"]) s.startSupport = r.support(ring["start_support"], "ring.start_support");
   if (ring["goal_support"]) s.goalSupport = r.support(ring["goal_support"], "ring.goal_support");
   if (const YAML::Node pl = root["planning"]) {
-    if (!pl.IsMap()) throw InputError(path, "planning", "must be a map (resolution, time_limit)");
+    if (!pl.IsMap()) throw InputError(path, "planning", "must be a map (resolution, time_limit, grasps)");
     if (pl["resolution"]) s.resolution = r.number(pl["resolution"], "planning.resolution");
     if (pl["time_limit"]) s.timeLimit = r.number(pl["time_limit"], "planning.time_limit");
+    if (pl["grasps"]) s.graspSet = plan::parseName<GraspSet>(r.str(pl["grasps"], "planning.grasps"), path, "planning.grasps");
   }
   if (!(s.resolution > 0 && s.resolution <= 0.01))
     throw InputError(path, "planning.resolution", "must be in (0, 0.01] m");

@@ -1,5 +1,6 @@
 #pragma once
 // A planning problem as a YAML file (format: docs/scenario-format.md).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@ namespace tangle::planner {
 enum class Problem { TakeOut, FlipReinsert, ChangeHole, CenterHook };
 std::string problemName(Problem p);
 
+using plan::GraspSet;
 using plan::Support;  // how the ring is held when no gripper holds it
 
 struct Obstacle {
@@ -35,6 +37,8 @@ struct Scenario {
   Support startSupport = Support::Fixture, goalSupport = Support::Fixture;
   double resolution = 0.001;   // m of ring-point travel per collision check
   double timeLimit = 30;       // s, whole solve
+  // planning.grasps; unset: Faces when an end rests on a real support, else Paper (graspSetFor).
+  std::optional<GraspSet> graspSet;
   std::vector<Obstacle> obstacles;
   std::string camera;          // scene camera for videos; empty: the renderer's default
 };
@@ -42,6 +46,10 @@ struct Scenario {
 // A support word: `real` (= `resting`: the ring lies on the card or the table by contact) or
 // `fixture` (the paper's: held where it is). Else InputError(where, field, ...).
 Support parseSupport(const std::string& word, const std::string& where, const std::string& field);
+
+// The grasp set a solve of `s` uses: the scenario's, else Faces for a resting end (the ring lies
+// against its support on one face), else the paper's.
+GraspSet graspSetFor(const Scenario& s);
 
 // Reads and checks a scenario; every problem is InputError(path, field, reason).
 Scenario loadScenario(const std::string& path);

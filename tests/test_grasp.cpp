@@ -105,6 +105,35 @@ TEST_F(GraspSetTest, TwentyFourDistinctGraspsPerArm) {
     }
 }
 
+// What "flipped" turns about (plan::GraspSet). Paper: the approach is the regular grasp's, the
+// tube reversed. Faces: an aligned flipped grasp comes from the ring's other face (approach along
+// +z instead of -z), at the same tube point; sideways grasps are the paper's. And the pads still
+// close on the tube for both arms with the faces set.
+TEST_F(GraspSetTest, FlippedIsTheOtherWristRollOrTheOtherFace) {
+  const auto faces = planner::makeGraspSet(puzzle_.ring, plan::GraspSet::Faces);
+  ASSERT_EQ(faces.size(), grasps_.size());
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const planner::Grasp &p = grasps_[i], &f = faces[i];
+    const Eigen::Vector3d pApproach = p.ringToTool.q * Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d fApproach = f.ringToTool.q * Eigen::Vector3d::UnitX();
+    EXPECT_EQ(p.name, f.name);
+    EXPECT_LT((p.ringToTool.p - f.ringToTool.p).norm(), 1e-12) << f.name;
+    if (f.aligned && f.flipped) {
+      EXPECT_NEAR(fApproach.z(), 1.0, 1e-9) << f.name << ": from the -z face toward +z";
+      EXPECT_NEAR(pApproach.z(), -1.0, 1e-9) << p.name;
+    } else {
+      EXPECT_LT(sim::angleBetween(p.ringToTool.q, f.ringToTool.q), 1e-9) << f.name;
+    }
+  }
+  grasps_ = faces;
+  for (plan::Arm s : {plan::Arm::Right, plan::Arm::Left})
+    for (const planner::Grasp& g : grasps_) {
+      const Touch closed = place(s, g, g.closedFinger);
+      EXPECT_EQ(closed.bodies.size(), 2u) << g.name << ": the closed pads do not (only) press on the tube";
+      EXPECT_LE(closed.deepest, 0.001) << g.name;
+    }
+}
+
 // All 48 (arm, grasp) pairs: open, the tube sits free between the fingers; closed, both finger
 // tips press on it (by the 1 mm squeeze, no deeper) and nothing else of the gripper touches it.
 TEST_F(GraspSetTest, TubeSitsBetweenTheFingerPadsForBothArms) {

@@ -137,14 +137,14 @@ TEST(Supports, ScenarioSupportWordIsChecked) {
 
 // CenterHook's settled start is wedged between the bridge and the holes' lower edges (turned
 // 1.13 rad as it fell): no translation and no way back along its fall clears it, a small turn
-// with a translation does (docs/physics.md). The solve must get past the free-pose search.
-TEST(Supports, AWedgedStartIsFreedByATurn) {
+// with a translation does (docs/physics.md). The ring then lies nearly flush against the card on
+// its +z face: only an aligned grasp from its other face reaches it (grasp set `faces`, the
+// default for a resting end), and with the paper's set the solve finds no first grasp.
+TEST(Supports, AWedgedStartIsFreedByATurnAndReachedFromItsOtherFace) {
   const fs::path out = tmpDir("wedged");
   std::string log;
-  const int rc = solve(src("scenarios/centerhook.yaml"), "--seed 1 --support real,fixture", out, log);
-  EXPECT_NE(rc, 2) << log;
-  EXPECT_EQ(log.find("ring.start"), std::string::npos) << log;
-  const json report = readJson(out / "report.json");
+  ASSERT_EQ(solve(src("scenarios/centerhook.yaml"), "--seed 1 --support real,fixture --execute", out, log), 0) << log;
+  const json report = readJson(out / "report.json"), plan = readJson(out / "plan.json");
   const json& st = report.at("supports").at("start");
   EXPECT_GT(st.at("turned_rad").get<double>(), 1.0);
   const json& settled = st.at("settled");
@@ -157,14 +157,33 @@ TEST(Supports, AWedgedStartIsFreedByATurn) {
   EXPECT_LT(turn, 0.3 + 1e-6);
   EXPECT_GT(st.at("lift_m").get<double>(), 0.0);
   EXPECT_LT((pos(free) - pos(settled)).norm(), 0.04 + 1e-6);
-  if (report.at("success").get<bool>()) {
-    const auto r = plancheck::validate(out.string(), [](int a0, int b0, int a1, int b1) {
-      return testutil::topologyOf("centerhook", a0, b0, a1, b1);
-    }, 0.0);
-    EXPECT_TRUE(r.ok) << r.summary();
+  EXPECT_EQ(report.at("grasp_set"), "faces");
+  // The first grasp: aligned and flipped (id = position * 4 + 2 + 1), i.e. from the other face.
+  int first = -1;
+  for (const json& e : plan.at("events"))
+    if (e.at("type") == "grasp") {
+      first = e.at("grasp").get<int>();
+      break;
+    }
+  EXPECT_EQ(first % 4, 3) << "first grasp " << first;
+  const auto r = plancheck::validate(out.string(), [](int a0, int b0, int a1, int b1) {
+    return testutil::topologyOf("centerhook", a0, b0, a1, b1);
+  }, 0.0);
+  EXPECT_TRUE(r.ok) << r.summary();
+  const json exe = readJson(out / "execution.json");
+  EXPECT_TRUE(exe.at("passed").get<bool>()) << exe.at("reasons").dump();
+  EXPECT_EQ(exe["support"]["start"]["planned"], "resting");
+  // The paper's set (flipped = the other wrist roll) cannot reach the ring there.
+  const fs::path paper = tmpDir("wedged_paper");
+  EXPECT_EQ(solve(src("scenarios/centerhook.yaml"), "--seed 1 --support real,fixture --grasps paper", paper, log), 1)
+      << log;
+  EXPECT_EQ(readJson(paper / "report.json").at("failed_phase"), "first_grasp") << log;
+  if (!HasFailure()) {
+    for (const fs::path& d : {out, paper}) {
+      fs::remove_all(d);
+      fs::remove(d.string() + ".log");
+    }
   }
-  fs::remove_all(out);
-  fs::remove(out.string() + ".log");
 }
 
 // TakeOut seed 2 from its settled start: while the grip centres the tube during the lift the ring

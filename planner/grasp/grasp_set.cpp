@@ -31,7 +31,7 @@ TubePoint tubeAt(const sim::RingGeometry& ring, double a) {
 
 }  // namespace
 
-std::vector<Grasp> makeGraspSet(const sim::RingGeometry& ring) {
+std::vector<Grasp> makeGraspSet(const sim::RingGeometry& ring, GraspSet set) {
   std::vector<Grasp> out;
   const double squeeze = 0.001;  // close 1 mm past the tube so the pads press on it
   const double closed = Robot::fingerAngleForGap(2 * ring.tubeRadius - squeeze);
@@ -46,10 +46,11 @@ std::vector<Grasp> makeGraspSet(const sim::RingGeometry& ring) {
     for (bool aligned : {false, true})
       for (bool flipped : {false, true}) {
         // Sideways: approach from outside the ring toward its centre. Aligned: approach along
-        // -normal (from the ring's +z side). The tube is the tool z axis.
-        const Eigen::Vector3d x = aligned ? Eigen::Vector3d(-normal) : Eigen::Vector3d(-radial);
+        // -normal, from the ring's +z face. The tube is the tool z axis.
+        Eigen::Vector3d x = aligned ? Eigen::Vector3d(-normal) : Eigen::Vector3d(-radial);
         Eigen::Vector3d z = tangent;
-        if (flipped) z = -z;
+        if (flipped && aligned && set == GraspSet::Faces) x = -x;  // about the tube: the other face
+        else if (flipped) z = -z;                                  // about the approach
         const Eigen::Vector3d y = z.cross(x);
         Eigen::Matrix3d R;
         R.col(0) = x;

@@ -30,6 +30,9 @@ inline constexpr double kLiftTurnStep = 0.05;  // rad
 inline constexpr double kMaxLiftTurn = 0.3;    // rad
 // A lift / set-down lets the ring touch its support this much deeper than it rests.
 inline constexpr double kSupportDepthSlack = 0.00025;
+// The share of the time limit the direct route between the free poses gets when the route by the
+// scenario's start pose is there to try after it (two_level.cpp, solveResting).
+inline constexpr double kDirectRouteShare = 0.5;
 }  // namespace support_tuning
 
 // One end of the ring's path on a resting support. Poses in the card frame.

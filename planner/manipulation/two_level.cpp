@@ -38,6 +38,7 @@ struct SolveRun {
     res.report.problem = problemName(s.problem);
     res.report.seed = o.seed;
     res.report.strategy = o.strategy;
+    res.report.graspSet = graspSetFor(s);
   }
 
   SolveResult fail(std::string why, FailedPhase phase) {
@@ -67,6 +68,31 @@ struct SolveRun {
     if (ring.solved) return true;
     fail("ring path: " + ring.failure, ptc ? FailedPhase::TimeLimit : FailedPhase::RingPlanning);
     return false;
+  }
+
+  // Level 1 through `via` (card frame, at least two poses), one query per leg, joined; the time
+  // of all legs in the report. False and the failure in the report when a leg has no path.
+  bool ringPathVia(SolveContext& ctx, const SolveOptions& o, const std::vector<sim::Pose>& via, RingQueryResult& ring) {
+    const Scenario& s = ctx.scenario();
+    RingPlannerParams params;
+    params.resolution = s.resolution;
+    RingPlanner ringPlanner(ctx.ringWorld(nullptr), ctx.roadmap(), params, o.seed);
+    ring = RingQueryResult{};
+    double seconds = 0;
+    for (size_t k = 0; k + 1 < via.size(); ++k) {
+      RingQueryResult leg = ringPlanner.query(via[k], via[k + 1], ptc);
+      seconds += leg.seconds;
+      if (!leg.solved) {
+        res.report.time.ringPlanning += seconds;
+        fail("ring path: " + leg.failure, ptc ? FailedPhase::TimeLimit : FailedPhase::RingPlanning);
+        return false;
+      }
+      ring.path.insert(ring.path.end(), leg.path.begin() + (ring.path.empty() ? 0 : 1), leg.path.end());
+    }
+    ring.solved = true;
+    ring.seconds = seconds;
+    res.report.time.ringPlanning += seconds;
+    return true;
   }
 
   // The level-1 path in world coordinates; the plan's start, goal and joints.
@@ -205,30 +231,53 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   checkScenarioPoses(ends, *rw);
   if (goal.resting) context->setRingGoal(goal.free);
   if (start.resting) context->setRestingStart(start);
-  RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
-  if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
-  // The path: lift + level 1 + set-down, each joined at its free pose.
-  std::vector<sim::Pose> path;
-  SupportSegments seg;
-  if (start.resting) {
-    path = start.way;  // settled .. free, finer than the resolution
-    path.pop_back();
-    seg.liftDepth = start.depth + support_tuning::kSupportDepthSlack;
-  }
-  path.insert(path.end(), ring.path.begin(), ring.path.end());
-  if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
   nlohmann::json supports = nlohmann::json::object();
   if (start.resting) supports["start"] = endJson(start, *w);
   if (goal.resting) supports["goal"] = endJson(goal, *w);
-  run.res.report.supports = supports;
-  SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
-                           [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
-  if (r.success()) {
-    run.res = std::move(r);
-    run.markSupportContacts(run.worldPath(path, *w), seg, start, goal, *w);
-    return run.res;
+  run.res.report.time.setup += since(run.t0);  // the settle and the free poses count as setup
+  // The direct way between the free poses first. Where level 2 finds no plan on it, level 1 again
+  // by way of the scenario's own start pose (where it put the ring before physics moved it):
+  // CenterHook's ring settles nearly flush against the card, where one grasp holds it and the
+  // direct path turns it into the card; put back where the scenario had it, the others reach it
+  // (docs/physics.md).
+  std::vector<std::vector<sim::Pose>> routes{{ends.ringStart, ends.ringGoal}};
+  if (start.resting && rw->isValid(s.ringStart)) routes.push_back({ends.ringStart, s.ringStart, ends.ringGoal});
+  const ob::PlannerTerminationCondition whole = run.ptc;
+  for (size_t k = 0;; ++k) {
+    // The direct way gets a share of the time when there is another to try.
+    const bool last = k + 1 == routes.size();
+    const Clock::time_point share = run.t0 + std::chrono::duration_cast<Clock::duration>(
+                                                 (run.deadline - run.t0) * support_tuning::kDirectRouteShare);
+    run.ptc = last ? whole : ob::PlannerTerminationCondition([share, &whole] { return whole() || Clock::now() >= share; });
+    RingQueryResult ring;
+    if (!run.ringPathVia(*context, o, routes[k], ring)) return run.res;
+    // The path: lift + level 1, joined at the start's free pose; it ends at the goal's free pose.
+    std::vector<sim::Pose> path;
+    SupportSegments seg;
+    if (start.resting) {
+      path = start.way;  // settled .. free, finer than the resolution
+      path.pop_back();
+      seg.liftDepth = start.depth + support_tuning::kSupportDepthSlack;
+    }
+    path.insert(path.end(), ring.path.begin(), ring.path.end());
+    if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
+    supports["route"] = k == 0 ? "direct" : "by the scenario's start pose";
+    run.res.report.supports = supports;
+    SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
+                             [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
+    run.ptc = whole;
+    if (r.success()) {
+      run.res = std::move(r);
+      run.markSupportContacts(run.worldPath(path, *w), seg, start, goal, *w);
+      return run.res;
+    }
+    if (last || whole()) return r;
+    if (searchDebug())
+      std::fprintf(stderr, "resting ends: no plan on the direct path (%s); again by the scenario's start pose\n",
+                   r.report.failure.c_str());
+    run.res.report.failure.clear();
+    run.res.report.failedPhase = FailedPhase::None;
   }
-  return r;
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ ManipWorld::ManipWorld(const Scenario& s, sim::ModelPtr scene, const sim::Pose* 
       throw InputError(savedXml, "", std::string("cannot save the compiled model: ") + err);
   }
   robot_ = std::make_unique<Robot>(model_.get(), s.sceneModel);
-  grasps_ = makeGraspSet(puzzle_.ring);
+  grasps_ = makeGraspSet(puzzle_.ring, graspSetFor(s));
   const int home = sim::requireId(model_.get(), mjOBJ_KEY, "home", s.sceneModel);
   home_.assign(model_->key_qpos + home * model_->nq, model_->key_qpos + (home + 1) * model_->nq);
 
