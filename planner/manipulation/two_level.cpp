@@ -236,12 +236,18 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   if (goal.resting) supports["goal"] = endJson(goal, *w);
   run.res.report.time.setup += since(run.t0);  // the settle and the free poses count as setup
   // The direct way between the free poses first. Where level 2 finds no plan on it, level 1 again
-  // by way of the scenario's own start pose (where it put the ring before physics moved it):
-  // CenterHook's ring settles nearly flush against the card, where one grasp holds it and the
-  // direct path turns it into the card; put back where the scenario had it, the others reach it
-  // (docs/physics.md).
+  // by way of the scenario's own poses of the resting ends (where it put the ring before physics
+  // moved it): CenterHook's ring settles nearly flush against the card, where one grasp holds it
+  // and the direct path turns it into the card; put back where the scenario had it, the others
+  // reach it (docs/physics.md).
   std::vector<std::vector<sim::Pose>> routes{{ends.ringStart, ends.ringGoal}};
-  if (start.resting && rw->isValid(s.ringStart)) routes.push_back({ends.ringStart, s.ringStart, ends.ringGoal});
+  {
+    std::vector<sim::Pose> via{ends.ringStart};
+    if (start.resting && rw->isValid(s.ringStart)) via.push_back(s.ringStart);
+    if (goal.resting && rw->isValid(s.ringGoal)) via.push_back(s.ringGoal);
+    via.push_back(ends.ringGoal);
+    if (via.size() > 2) routes.push_back(via);
+  }
   const ob::PlannerTerminationCondition whole = run.ptc;
   for (size_t k = 0;; ++k) {
     // The direct way gets a share of the time when there is another to try.
@@ -261,7 +267,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     }
     path.insert(path.end(), ring.path.begin(), ring.path.end());
     if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
-    supports["route"] = k == 0 ? "direct" : "by the scenario's start pose";
+    supports["route"] = k == 0 ? "direct" : "by the scenario's poses";
     run.res.report.supports = supports;
     SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
                              [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
@@ -273,7 +279,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     }
     if (last || whole()) return r;
     if (searchDebug())
-      std::fprintf(stderr, "resting ends: no plan on the direct path (%s); again by the scenario's start pose\n",
+      std::fprintf(stderr, "resting ends: no plan on the direct path (%s); again by the scenario's poses\n",
                    r.report.failure.c_str());
     run.res.report.failure.clear();
     run.res.report.failedPhase = FailedPhase::None;
