@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "planner/manipulation/supports.hpp"
 #include "planner/world/manip_world.hpp"
@@ -27,6 +28,10 @@ class SolveContext {
   // the lift) lifts it to the same free pose under the same rule (solveFromState).
   void setRestingStart(const RestingEnd& e) { restingStart_ = e; }
   const std::optional<RestingEnd>& restingStart() const { return restingStart_; }
+  // A resting goal's approach (card frame, its far end, the replans' goal, .. the free pose): the
+  // replans end with it too.
+  void setGoalApproach(std::vector<sim::Pose> approach) { goalApproach_ = std::move(approach); }
+  const std::vector<sim::Pose>& goalApproach() const { return goalApproach_; }
   // Static scene bodies for level 1's world only; before the first ringWorld call.
   void addObjectExtras(const std::string& worldbodyXml) { models_.addObjectExtras(worldbodyXml); }
 
@@ -54,6 +59,7 @@ class SolveContext {
   Worlds<RingWorld> ring_;
   Worlds<ManipWorld> manip_;
   std::optional<RestingEnd> restingStart_;
+  std::vector<sim::Pose> goalApproach_;
 };
 
 }  // namespace tangle::planner

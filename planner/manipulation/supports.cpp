@@ -21,6 +21,13 @@ std::string mm(double m) {
   return b;
 }
 
+// Level 1's world and level 2's follow check (the robot in `q`, at its start) both clear the ring at `p`.
+bool clearForPlanning(const sim::Pose& p, const RingWorld& ring, const ManipWorld& w, std::vector<double>& q) {
+  if (!ring.isValid(p)) return false;
+  w.setRing(q, w.cardPose() * p);
+  return w.checkFollow(q, std::nullopt).valid;
+}
+
 bool isSupport(const ManipWorld& w, int body) {
   const auto& s = w.supportBodies();
   return std::find(s.begin(), s.end(), body) != s.end();
@@ -158,11 +165,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
   std::vector<double> q = robotStart;
   const Eigen::Vector3d up = w.cardPose().q.inverse() * Eigen::Vector3d(0, 0, 1);  // world up in the card frame
   const double depth = end.depth + kSupportDepthSlack;
-  auto clearForPlanning = [&](const sim::Pose& p) {
-    if (!ring.isValid(p)) return false;
-    w.setRing(q, w.cardPose() * p);
-    return w.checkFollow(q, std::nullopt).valid;
-  };
+  auto clear = [&](const sim::Pose& p) { return clearForPlanning(p, ring, w, q); };
   const double radius = ring.ringRadius();
   auto liftKeepsRule = [&](const sim::Pose& to) {
     for (const sim::Pose& p : straightLine(end.settled, to, kLiftStep, radius)) {
@@ -187,7 +190,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
     for (const Eigen::Vector3d& dir : dirs) {
       if (dir.dot(up) < -1e-9) continue;  // never down into what carries it
       const sim::Pose p{end.settled.p + (k * kLiftStep) * dir, end.settled.q};
-      if (clearForPlanning(p) && liftKeepsRule(p)) {
+      if (clear(p) && liftKeepsRule(p)) {
         end.free = p;
         end.lift = k * kLiftStep;
         end.way = straightLine(end.settled, p, kLiftStep, radius);
@@ -215,7 +218,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
     }
     travel += (p.p - way.back().p).norm() + radius * sim::angleBetween(p.q, way.back().q);
     way.insert(way.end(), step.begin() + 1, step.end());
-    if (clearForPlanning(p)) {
+    if (clear(p)) {
       end.free = p;
       end.lift = travel;
       end.way = std::move(way);
@@ -245,7 +248,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
       }
   std::stable_sort(turned.begin(), turned.end(), [](const Candidate& x, const Candidate& y) { return x.travel < y.travel; });
   for (const Candidate& c : turned)
-    if (clearForPlanning(c.pose) && liftKeepsRule(c.pose)) {
+    if (clear(c.pose) && liftKeepsRule(c.pose)) {
       end.free = c.pose;
       end.lift = c.travel;
       end.way = straightLine(end.settled, c.pose, kLiftStep, radius);
@@ -258,6 +261,23 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
                                      ", nor one with a turn up to " + std::to_string(kMaxLiftTurn).substr(0, 4) +
                                      " rad, nor the way back along its fall gives it the planner's clearance (0.5 mm) "
                                      "keeping to its support");
+}
+
+void findGoalApproach(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart) {
+  end.approach = {end.free};
+  const Eigen::Vector3d offset = end.free.p - end.settled.p;
+  if (offset.norm() < 1e-9) return;
+  const Eigen::Vector3d dir = offset.normalized();
+  std::vector<double> q = robotStart;
+  const int steps = static_cast<int>(std::lround(kGoalApproach / kLiftStep));
+  for (int k = 1; k <= steps; ++k) {
+    const sim::Pose p{end.free.p + (k * kLiftStep) * dir, end.free.q};
+    if (!clearForPlanning(p, ring, w, q)) break;
+    end.approach.insert(end.approach.begin(), p);
+  }
+  if (searchDebug())
+    std::fprintf(stderr, "goal approach: %.1f mm along %+.2f %+.2f %+.2f (card frame)\n",
+                 (end.approach.front().p - end.free.p).norm() * 1e3, dir.x(), dir.y(), dir.z());
 }
 
 }  // namespace tangle::planner

@@ -30,6 +30,11 @@ inline constexpr double kLiftTurnStep = 0.05;  // rad
 inline constexpr double kMaxLiftTurn = 0.3;    // rad
 // A lift / set-down lets the ring touch its support this much deeper than it rests.
 inline constexpr double kSupportDepthSlack = 0.00025;
+// A resting goal is approached by a straight translation in the goal's orientation, along the
+// free pose's offset from the settled pose, this long at most (FlipReinsert seed 1: level 1's
+// last edge turned the ring 0.64 rad in its final 15 mm beside the card, and no grasp that can
+// let go there kept its IK through the turn).
+inline constexpr double kGoalApproach = 0.02;
 }  // namespace support_tuning
 
 // One end of the ring's path on a resting support. Poses in the card frame.
@@ -43,6 +48,7 @@ struct RestingEnd {
   double lift = 0;                         // m of ring-point travel from settled to free
   std::vector<sim::Pose> way;              // settled .. free, steps <= kLiftStep of ring-point travel
   std::vector<sim::Pose> fall;             // the settle's poses, given .. settled, ~kLiftStep apart
+  std::vector<sim::Pose> approach;         // a goal's: its approach's far end .. free (findGoalApproach)
   std::vector<std::string> touching;       // geoms of the support the settled ring touches
   std::string support;                     // the support's body name ("card", "table")
 };
@@ -62,6 +68,12 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
 // Fills end.free, end.way and end.lift. Throws InputError(scenarioPath, field, ...) when none.
 void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart,
                   const std::string& scenarioPath, const std::string& field);
+
+// A resting goal's approach (after findFreePose): from the free pose on along its offset from
+// the settled pose in kLiftStep steps, as far as kGoalApproach while every step has the planner's
+// clearance (as findFreePose's). Fills end.approach (far end .. free); just the free pose when
+// not one step is clear.
+void findGoalApproach(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart);
 
 // The straight line from `a` to `b` (position linear, orientation slerp) in steps of at most
 // `step` of ring-point travel (|dp| + radius * angle), both ends included.

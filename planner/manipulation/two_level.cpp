@@ -198,16 +198,22 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     }
   const std::shared_ptr<const RingWorld> rw = context->ringWorld(nullptr);
   if (start.resting) findFreePose(start, *rw, *w, robot, s.path, "ring.start");
-  if (goal.resting) findFreePose(goal, *rw, *w, robot, s.path, "ring.goal");
+  if (goal.resting) {
+    findFreePose(goal, *rw, *w, robot, s.path, "ring.goal");
+    findGoalApproach(goal, *rw, *w, robot);
+  }
   Scenario ends = s;
   if (start.resting) ends.ringStart = start.free;
-  if (goal.resting) ends.ringGoal = goal.free;
+  if (goal.resting) ends.ringGoal = goal.approach.front();  // level 1 ends where the approach begins
   checkScenarioPoses(ends, *rw);
-  if (goal.resting) context->setRingGoal(goal.free);
+  if (goal.resting) {
+    context->setRingGoal(ends.ringGoal);
+    context->setGoalApproach(goal.approach);
+  }
   if (start.resting) context->setRestingStart(start);
   RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
   if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
-  // The path: lift + level 1 + set-down, each joined at its free pose.
+  // The path: lift + level 1 + the goal's approach, each joined at its end.
   std::vector<sim::Pose> path;
   SupportSegments seg;
   if (start.resting) {
@@ -217,6 +223,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   }
   path.insert(path.end(), ring.path.begin(), ring.path.end());
   if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
+  if (goal.resting) path.insert(path.end(), goal.approach.begin() + 1, goal.approach.end());
   nlohmann::json supports = nlohmann::json::object();
   if (start.resting) supports["start"] = endJson(start, *w);
   if (goal.resting) supports["goal"] = endJson(goal, *w);
@@ -264,6 +271,9 @@ SolveResult solveFromState(SolveContext& ctx, const sim::Pose& card, const Resum
   const bool lifting = resting && !rw->isValid(ringNow);
   RingQueryResult ring;
   if (!run.ringPath(ctx, &card, o, lifting ? resting->free : ringNow, false, ring)) return run.res;
+  // A resting goal: level 1 ends where its approach begins, the approach follows.
+  const std::vector<sim::Pose>& approach = ctx.goalApproach();
+  if (approach.size() > 1) ring.path.insert(ring.path.end(), approach.begin() + 1, approach.end());
   if (!lifting)
     return levelTwo(run, s, *w, ring.path, o, st.hold,
                     [&st](Search& search, SearchFailure& why) { return search.resume(st, why); });
