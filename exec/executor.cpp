@@ -205,12 +205,16 @@ class Playback {
 
   // The ring against the plan's samples due by t. Off the plan (a disturbance): replan from here
   // once the ring has settled; what the disturbance did until then is not held against the run.
+  // After a resting goal's drop (its last release) the ring is physics' to put down: it leaves the
+  // plan's ring, which stays at the drop pose, by design, and a replan would grasp it again.
   void checkSamplesDue(double t) {
+    const bool dropped = plan_.goalSupport == plan::Support::Resting && hold_.holder == plan::Holder::None &&
+                         nextEvent_ == plan_.events.size() && r_.releases > 0;
     while (nextSample_ < plan_.samples.size() && plan_.samples[nextSample_].t <= t + 1e-9) {
       const sim::Pose ring = bodyPose(d_, scene_.puzzle.ringBody);
       const plan::Sample& s = plan_.samples[nextSample_];
       const double dp = (ring.p - s.ring.p).norm(), da = sim::angleBetween(ring.q, s.ring.q);
-      if (dp > o_.replanPosition || da > o_.replanAngle)
+      if (!dropped && (dp > o_.replanPosition || da > o_.replanAngle))
         replanning_.request(t, "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) +
                                    " rad off the plan at sample " + std::to_string(nextSample_));
       if (!replanning_.pending()) measurements_.ringAtSample(ring, s, static_cast<int>(nextSample_));
