@@ -646,6 +646,27 @@ TEST(executor, WeldNeedsBothPadsOnTheTube) {
   EXPECT_EQ(j["grasp_failures"].size(), 1u);
 }
 
+// A resting goal's last release is a drop: physics puts the ring down and it leaves the plan's
+// ring, which stays at the drop pose. That must not ask for a replan (it would grasp the ring
+// again). The synthetic plan returns the ring to its start, ~19 mm above the rim, and lets go
+// there with a resting goal: the ring falls onto the rim while the fingers open and retreat.
+TEST(executor, NoReplanAfterARestingGoalsDrop) {
+  Plan p = cachedPlan();
+  p.goalSupport = Support::Resting;
+  ExecOptions o;
+  int calls = 0;
+  o.replanner = [&](const ExecState&, std::string& why) -> std::optional<Plan> {
+    ++calls;
+    why = "the test's replanner has no plan";
+    return std::nullopt;
+  };
+  const ExecutionResult r = execute(p, kScene, o);
+  printResult(r);
+  EXPECT_GT(r.finalPositionError, 0.01) << "the released ring no longer falls off the plan's goal; the test proves nothing";
+  EXPECT_EQ(calls, 0);
+  EXPECT_TRUE(r.replans.empty());
+}
+
 TEST(executeCommand, PassingAndFailingRuns) {
   const fs::path good = tempDir("good");
   writeRunDir(good, cachedPlan());

@@ -195,3 +195,37 @@ TEST(Supports, AReplanDuringTheLiftLiftsTheRestOfTheWay) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+// FlipReinsert's goal hangs on hole_b's rim. Level 1's last edge to it (seed 1) turned the ring
+// 0.64 rad in its final 15 mm beside the card, where no grasp that can let go kept its IK, and
+// the search ran into the time limit. The goal is now approached by a straight translation in
+// its own orientation: the plan solves, passes the validator at zero tolerance, and its ring
+// keeps the goal's orientation over the approach's last millimetres before the drop.
+TEST(Supports, ARestingGoalIsApproachedInItsOwnOrientation) {
+  const fs::path out = tmpDir("approach");
+  std::string log;
+  ASSERT_EQ(solve(src("scenarios/flipreinsert.yaml"), "--seed 1 --support real", out, log), 0) << log;
+  const json plan = readJson(out / "plan.json"), report = readJson(out / "report.json");
+  const json& goal = report.at("supports").at("goal");
+  const double approach = goal.at("approach_m").get<double>();
+  EXPECT_GT(approach, 0.005);
+  EXPECT_LE(approach, 0.02 + 1e-9);
+  const auto r = plancheck::validate(out.string(), [](int a0, int b0, int a1, int b1) {
+    return testutil::topologyOf("flipreinsert", a0, b0, a1, b1);
+  }, 0.0);
+  EXPECT_TRUE(r.ok) << r.summary();
+  // The drop pose is the plan's last ring; back from it the ring only translates, for the approach.
+  const json& samples = plan.at("samples");
+  const json& last = samples.back().at("ring");
+  const Eigen::Quaterniond q0(last[3].get<double>(), last[4].get<double>(), last[5].get<double>(), last[6].get<double>());
+  double reach = 0;
+  for (size_t k = samples.size(); k-- > 0;) {
+    const json& ring = samples[k].at("ring");
+    const Eigen::Quaterniond q(ring[3].get<double>(), ring[4].get<double>(), ring[5].get<double>(), ring[6].get<double>());
+    if (q.angularDistance(q0) > 1e-6) break;
+    reach = std::max(reach, (pos(ring) - pos(last)).norm());
+  }
+  EXPECT_GT(reach, approach - 1e-6) << "the ring turns within the approach";
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}

@@ -172,6 +172,7 @@ nlohmann::json endJson(const RestingEnd& e, const ManipWorld& w) {
           {"speed_m_s", e.speed},
           {"depth_m", e.depth},
           {"lift_m", e.lift},
+          {"approach_m", e.approach.empty() ? 0.0 : (e.approach.front().p - e.free.p).norm()},
           {"touching", e.touching}};
 }
 
