@@ -195,3 +195,69 @@ TEST(Supports, AReplanDuringTheLiftLiftsTheRestOfTheWay) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+// Unseen instances (docs/physics.md "Unseen instances", scripts/support_sweep.py): hooked starts
+// from `tangle instances all --count 6 --seed 7` (tests/fixtures/supports). The settle runs
+// before level 1, so a time limit of 1 ms stops each solve right after it (exit 1, the settle
+// in report.json) unless the settle refuses the start (exit 2).
+
+namespace {
+
+// `tangle solve FIXTURE --time-limit 0.001`: the exit code, the log and the report's settled start.
+int settleOnly(const std::string& fixture, std::string& log, json& start) {
+  const fs::path out = tmpDir("settle_" + fixture);
+  const int rc = solve(src("tests/fixtures/supports/" + fixture + ".yaml"), "--seed 1 --time-limit 0.001", out, log);
+  if (fs::exists(out / "report.json")) start = readJson(out / "report.json").at("supports").value("start", json());
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+  return rc;
+}
+
+}  // namespace
+
+// The ring, through hole_a, swings 124 mm as it comes to hang on the card: more than an unlinked
+// ring may fall (kMaxSettleTravel), but a linked ring cannot leave the card. Before: exit 2,
+// `ring.start: nothing close under it to rest on: falls 110.3 mm (moves 123.9 mm, ...)`.
+TEST(Supports, AHookedStartThatSwingsFarStillRestsOnTheCard) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly("hooked-far", log, st), 1) << log;
+  ASSERT_TRUE(st.is_object()) << log;
+  EXPECT_GT(st.at("moved_m").get<double>(), 0.1);
+  EXPECT_EQ(st.at("support"), "card");
+  EXPECT_GT(st.at("lift_m").get<double>(), 0.0);
+}
+
+// Comes to rest after 4.1 s (the settle used to stop at 3 s: "does not come to rest within 3.0 s").
+TEST(Supports, ASlowSwingIsWaitedFor) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly("slow-swing", log, st), 1) << log;
+  ASSERT_TRUE(st.is_object()) << log;
+  EXPECT_GT(st.at("rest_time_s").get<double>(), 3.0);
+  EXPECT_LT(st.at("speed_m_s").get<double>(), 0.001);
+}
+
+// Physics wedges this ring 4.0 mm into card_bottom and it stays there: not a support a plan may
+// start from (a lift's contact is bounded at 1 mm by the plan format, the verdict's penetration
+// at 1 mm). Refused at the scenario's ring.start, one line, exit 2. Before: the solve wrote a
+// plan whose lift mark allowed 4.2 mm, which `--execute` then refused as a bad plan.json.
+TEST(Supports, ARingWedgedIntoItsSupportIsRefusedAtItsField) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly("wedged", log, st), 2) << log;
+  EXPECT_NE(log.find("wedged.yaml: ring.start: "), std::string::npos) << log;
+  EXPECT_NE(log.find("mm inside card_"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+}
+
+// Through hole_a when released, through both holes at rest: the settled start is not a TakeOut
+// start any more; refused at ring.start naming both linkings.
+TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly("relinked", log, st), 2) << log;
+  EXPECT_NE(log.find("relinked.yaml: ring.start: "), std::string::npos) << log;
+  EXPECT_NE(log.find("changes its linking with the holes"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+}

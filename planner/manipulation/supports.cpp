@@ -1,6 +1,7 @@
 #include "planner/manipulation/supports.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -15,9 +16,9 @@ using namespace support_tuning;
 
 namespace {
 
-std::string mm(double m) {
+std::string mm(double m, int digits = 1) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.1f mm", m * 1e3);
+  std::snprintf(b, sizeof b, "%.*f mm", digits, m * 1e3);
   return b;
 }
 
@@ -98,6 +99,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   r.spin = mju_norm3(d->qvel + ringDof + 3);
   std::set<std::string> touching, bodies;
   bool floor = false, robot = false;
+  std::string deepest;
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
     if (con.dist > 0) continue;
@@ -111,6 +113,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
       int top = ob;
       while (m->body_parentid[top] > 0) top = m->body_parentid[top];
       bodies.insert(mj_id2name(m, mjOBJ_BODY, top) ? mj_id2name(m, mjOBJ_BODY, top) : "?");
+      if (-con.dist > r.depth) deepest = gn ? gn : std::to_string(other);
       r.depth = std::max(r.depth, -con.dist);
     } else if (ob == 0) {
       floor = true;
@@ -123,7 +126,18 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   const std::string pose = "released at " + field + " the ring ";
   if (floor || settledWorld.p.z() < 0.05)
     throw InputError(where, field, "nothing under it to rest on: falls " + mm(r.drop) + " onto the floor");
-  if (r.moved > kMaxSettleTravel)
+  // A ring through a hole cannot leave the card: how far it swings as it comes to hang is set by
+  // the ring's and the hole's geometry, not by a drop, so the travel bound is for unlinked rings.
+  // A settle that changes the linking (seen: off the bridge, into the other hole) gives a start
+  // or goal of another problem.
+  const std::array<int, 2> linkedBefore = pz.linking(m, givenWorld), linkedAfter = pz.linking(m, settledWorld);
+  const bool hooked = linkedBefore[0] != 0 || linkedBefore[1] != 0;
+  if (linkedAfter != linkedBefore)
+    throw InputError(where, field, pose + "changes its linking with the holes as it settles (" + std::to_string(linkedBefore[0]) +
+                                       "," + std::to_string(linkedBefore[1]) + " becomes " + std::to_string(linkedAfter[0]) +
+                                       "," + std::to_string(linkedAfter[1]) +
+                                       "): the card slid through the ring's gap or the ring through the card");
+  if (!hooked && r.moved > kMaxSettleTravel)
     throw InputError(where, field, "nothing close under it to rest on: falls " + mm(r.drop) + " (moves " + mm(r.moved) +
                                        ", more than " + mm(kMaxSettleTravel) + ")" +
                                        (robot ? " onto the robot" : touching.empty() ? "" : " onto " + *touching.begin()));
@@ -134,6 +148,9 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
     throw InputError(where, field, pose + b);
   }
   if (touching.empty()) throw InputError(where, field, pose + "rests on nothing (no contact with the card or the table)");
+  if (r.depth > kMaxRestDepth)
+    throw InputError(where, field, pose + "comes to rest " + mm(r.depth, 2) + " inside " + deepest + " (more than " +
+                                       mm(kMaxRestDepth, 2) + "): physics wedged it into its support");
   return r;
 }
 

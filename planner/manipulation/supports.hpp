@@ -17,10 +17,16 @@ namespace support_tuning {
 inline constexpr double kRestSpeed = 0.001;   // m/s: at rest below this ...
 inline constexpr double kRestSpin = 0.01;     // rad/s ... and this
 inline constexpr double kRestFor = 0.2;       // s, both held this long
-inline constexpr double kMaxSettleTime = 3.0; // s simulated at most
-// The ring's centre may move this far while it settles (TakeOut's hooked start swings about the
-// rim and moves 84.9 mm; a fall off a support moves farther or reaches the floor).
+// s simulated at most (random hooked rings swinging on a rim still moved 0.5-2.9 mm/s after 3 s)
+inline constexpr double kMaxSettleTime = 6.0;
+// An unlinked ring's centre may move this far while it settles (a fall off a support moves
+// farther or reaches the floor). A ring through a hole is not bounded: it cannot leave the card,
+// and random hooked starts swing 100-165 mm as they come to hang (TakeOut's shipped one 84.9 mm).
 inline constexpr double kMaxSettleTravel = 0.10;
+// The deepest a settled ring may rest in its support: the plan format's bound on a lift's
+// contact (1 mm, docs/plan-format.md) less kSupportDepthSlack. Deeper is physics wedging the
+// tube into the card (seen at 4.0 mm), not a support.
+inline constexpr double kMaxRestDepth = 0.00075;
 // The free pose: translations of the settled pose in these steps up to kMaxLift.
 inline constexpr double kLiftStep = 0.0005;
 inline constexpr double kMaxLift = 0.04;
