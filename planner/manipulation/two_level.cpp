@@ -205,6 +205,11 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   checkScenarioPoses(ends, *rw);
   if (goal.resting) context->setRingGoal(goal.free);
   if (start.resting) context->setRestingStart(start);
+  // The settle's record, also in the report of a solve that fails from here on.
+  nlohmann::json supports = nlohmann::json::object();
+  if (start.resting) supports["start"] = endJson(start, *w);
+  if (goal.resting) supports["goal"] = endJson(goal, *w);
+  run.res.report.supports = supports;
   RingQueryResult ring;  // (the settle and the free poses count as setup: ringPath adds the time since t0)
   if (!run.ringPath(*context, nullptr, o, ends.ringStart, ends.ringGoal, false, ring)) return run.res;
   // The path: lift + level 1 + set-down, each joined at its free pose.
@@ -217,10 +222,6 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   }
   path.insert(path.end(), ring.path.begin(), ring.path.end());
   if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
-  nlohmann::json supports = nlohmann::json::object();
-  if (start.resting) supports["start"] = endJson(start, *w);
-  if (goal.resting) supports["goal"] = endJson(goal, *w);
-  run.res.report.supports = supports;
   SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
                            [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
   if (r.success()) {
