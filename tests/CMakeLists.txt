@@ -50,3 +50,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Layers.IncludesFollowTheTargetGraph
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/layers.py check --cmake ${CMAKE_COMMAND})
 set_tests_properties(Layers.IncludesFollowTheTargetGraph PROPERTIES LABELS unit TIMEOUT 300)
+
+# The validator as a command for measurement scripts (scripts/support_sweep.py); not a test.
+add_executable(plan_check plan_check.cpp)
+tangle_target_defaults(plan_check)
+target_link_libraries(plan_check PRIVATE mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json)
