@@ -16,10 +16,13 @@ of the card with `real`); those are counted apart as `no support (exit 2)`, and 
 checks that the one-line message names the file and the field (ring.start / ring.goal).
 
 Usage:
+  scripts/support_sweep.py --from-json FILE          # the table of a former run again
   scripts/support_sweep.py --instances DIR [--tangle build/bin/tangle] [--plan-check build/bin/plan_check]
       [--supports real,real:fixture,fixture:real] [--seed 1] [--out /tmp/support-sweep] [--jobs 1]
-      [--json FILE] [--only REGEX]
-(`real:fixture` is passed as `--support real,fixture`.) Prints one line per run and a Markdown
+      [--json FILE] [--only REGEX] [--time-limit S]
+(`real:fixture` is passed as `--support real,fixture`.) executed_plan.json, the plan as spliced
+after replans, is re-checked too and counted apart (a replan after the ring moved off the plan
+splices in a jump the validator refuses by design). Prints one line per run and a Markdown
 table; --json writes every run's record. Exit status 0 when every run ended as counted (it
 does not judge the rates), 1 when an input refusal's message did not name file and field or
 a run crashed (signal, exit code not 0/1/2), 2 on bad arguments.
@@ -46,12 +49,33 @@ def message_class(text):
     return text[:140]
 
 
+# Short names of the failure classes seen (docs/physics.md "Unseen instances"); anything else is
+# named by its message with the numbers taken out.
+SHORT = [
+    (r"does not come to rest", "settle: never rests"),
+    (r"inside \S+ \(more than", "settle: wedged into the card"),
+    (r"linking", "settle: linking changes"),
+    (r"neither a translation", "free pose: none"),
+    (r"cannot be connected to any of its", "level 1: free pose not joined to the roadmap (time limit)"),
+    (r"^first_grasp", "first grasp: none reaches the resting ring"),
+    (r"^time_limit: time limit reached", "level 2: time limit"),
+    (r"^physics: final ring position", "physics: the drop ends off the settled goal"),
+]
+
+
+def short_class(cls):
+    for pattern, name in SHORT:
+        if re.search(pattern, cls):
+            return name
+    return cls
+
+
 def run_one(args, scenario, family, word):
     name = os.path.splitext(os.path.basename(scenario))[0] + "-" + word.replace(":", "-")
     out = os.path.join(args.out, name)
     shutil.rmtree(out, ignore_errors=True)
     cmd = ["nice", "-n", "19", args.tangle, "solve", scenario, "--seed", str(args.seed), "--support",
-           word.replace(":", ","), "--execute", "--out", out]
+           word.replace(":", ","), "--execute", "--out", out] + (["--time-limit", str(args.time_limit)] if args.time_limit else [])
     t0 = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = proc.stdout.read()
@@ -149,7 +173,7 @@ def run_one(args, scenario, family, word):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--instances", required=True)
+    ap.add_argument("--instances")
     ap.add_argument("--tangle", default="build/bin/tangle")
     ap.add_argument("--plan-check", default="build/bin/plan_check")
     ap.add_argument("--supports", default="real,real:fixture,fixture:real")
@@ -158,7 +182,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json")
     ap.add_argument("--only", help="run only the files whose name matches this regex")
+    ap.add_argument("--time-limit", type=float, help="tangle solve --time-limit (wall seconds; default the scenario's)")
+    ap.add_argument("--from-json", help="only tabulate the records a former run wrote with --json")
     args = ap.parse_args()
+    if args.from_json:
+        with open(args.from_json) as f:
+            return tabulate(json.load(f))
+    if not args.instances:
+        ap.error("--instances DIR (or --from-json FILE) is needed")
     words = args.supports.split(",")
     for w in words:
         if any(p not in ("real", "fixture", "resting") for p in w.split(":")) or len(w.split(":")) > 2:
@@ -191,6 +222,13 @@ def main():
             if args.json:
                 with open(args.json, "w") as f:
                     json.dump(records, f, indent=1)
+    return tabulate(records)
+
+
+def tabulate(records):
+    for r in records:
+        if "class" in r:
+            r["class"] = short_class(r["class"])
     table = collections.OrderedDict()
     for rec in records:
         table.setdefault((rec["family"], rec["support"]), []).append(rec)
@@ -207,7 +245,13 @@ def main():
         cpus = sorted(r["cpu_s"] for r in recs if r.get("solved"))
         med = f"{cpus[len(cpus) // 2]:.1f}" if cpus else "-"
         classes = collections.Counter(r["class"] for r in recs if r["outcome"] != "passed" and r.get("class") != "no support (exit 2)")
-        fails = "; ".join(f"{c}: {k}" for c, k in classes.most_common()) or "-"
+        # A wall-clock time limit on a loaded machine: how much CPU the run had is part of the class.
+        cpu = collections.defaultdict(list)
+        for r in recs:
+            if r.get("class") in classes:
+                cpu[r["class"]].append(r["cpu_s"])
+        fails = "; ".join(f"{c}: {k}" + (f" ({min(cpu[c]):.1f}-{max(cpu[c]):.1f} s CPU)" if "time limit" in c else "")
+                          for c, k in classes.most_common()) or "-"
         rep = [r for r in recs if "spliced_valid" in r]
         spl = sum(r["spliced_valid"] for r in rep)
         print(f"| {family} | {word.replace(':', ',')} | {n} | {nos} | {solved}/{n - nos} | {valid}/{solved} | "
