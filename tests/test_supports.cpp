@@ -213,16 +213,31 @@ int settleOnly(const std::string& fixture, std::string& log, json& start) {
   return rc;
 }
 
+// The fixture's settled start (report.json `supports.start`; a missing field fails the test).
+json settledStart(const std::string& fixture) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly(fixture, log, st), 1) << log;
+  return st.is_object() ? st : json::object();
+}
+
+// The fixture's start refused: exit 2, one line naming the file and ring.start, with `why`.
+void expectStartRefused(const std::string& fixture, const std::string& why) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly(fixture, log, st), 2) << log;
+  EXPECT_NE(log.find(fixture + ".yaml: ring.start: "), std::string::npos) << log;
+  EXPECT_NE(log.find(why), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+}
+
 }  // namespace
 
 // The ring, through hole_a, swings 124 mm as it comes to hang on the card: more than an unlinked
 // ring may fall (kMaxSettleTravel), but a linked ring cannot leave the card. Before: exit 2,
 // `ring.start: nothing close under it to rest on: falls 110.3 mm (moves 123.9 mm, ...)`.
 TEST(Supports, AHookedStartThatSwingsFarStillRestsOnTheCard) {
-  std::string log;
-  json st;
-  EXPECT_EQ(settleOnly("hooked-far", log, st), 1) << log;
-  ASSERT_TRUE(st.is_object()) << log;
+  const json st = settledStart("hooked-far");
   EXPECT_GT(st.at("moved_m").get<double>(), 0.1);
   EXPECT_EQ(st.at("support"), "card");
   EXPECT_GT(st.at("lift_m").get<double>(), 0.0);
@@ -230,10 +245,7 @@ TEST(Supports, AHookedStartThatSwingsFarStillRestsOnTheCard) {
 
 // Comes to rest after 4.1 s (the settle used to stop at 3 s: "does not come to rest within 3.0 s").
 TEST(Supports, ASlowSwingIsWaitedFor) {
-  std::string log;
-  json st;
-  EXPECT_EQ(settleOnly("slow-swing", log, st), 1) << log;
-  ASSERT_TRUE(st.is_object()) << log;
+  const json st = settledStart("slow-swing");
   EXPECT_GT(st.at("rest_time_s").get<double>(), 3.0);
   EXPECT_LT(st.at("speed_m_s").get<double>(), 0.001);
 }
@@ -242,22 +254,10 @@ TEST(Supports, ASlowSwingIsWaitedFor) {
 // start from (a lift's contact is bounded at 1 mm by the plan format, the verdict's penetration
 // at 1 mm). Refused at the scenario's ring.start, one line, exit 2. Before: the solve wrote a
 // plan whose lift mark allowed 4.2 mm, which `--execute` then refused as a bad plan.json.
-TEST(Supports, ARingWedgedIntoItsSupportIsRefusedAtItsField) {
-  std::string log;
-  json st;
-  EXPECT_EQ(settleOnly("wedged", log, st), 2) << log;
-  EXPECT_NE(log.find("wedged.yaml: ring.start: "), std::string::npos) << log;
-  EXPECT_NE(log.find("mm inside card_"), std::string::npos) << log;
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
-}
+TEST(Supports, ARingWedgedIntoItsSupportIsRefusedAtItsField) { expectStartRefused("wedged", "mm inside card_"); }
 
 // Through hole_a when released, through both holes at rest: the settled start is not a TakeOut
 // start any more; refused at ring.start naming both linkings.
 TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
-  std::string log;
-  json st;
-  EXPECT_EQ(settleOnly("relinked", log, st), 2) << log;
-  EXPECT_NE(log.find("relinked.yaml: ring.start: "), std::string::npos) << log;
-  EXPECT_NE(log.find("changes its linking with the holes"), std::string::npos) << log;
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  expectStartRefused("relinked", "changes its linking with the holes");
 }
