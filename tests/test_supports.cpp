@@ -248,3 +248,69 @@ TEST(Supports, ARestingGoalIsApproachedInItsOwnOrientation) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+// Unseen instances (docs/physics.md "Unseen instances", scripts/support_sweep.py): hooked starts
+// from `tangle instances all --count 6 --seed 7` (tests/fixtures/supports). The settle runs
+// before level 1, so a time limit of 1 ms stops each solve right after it (exit 1, the settle
+// in report.json) unless the settle refuses the start (exit 2).
+
+namespace {
+
+// `tangle solve FIXTURE --time-limit 0.001`: the exit code, the log and the report's settled start.
+int settleOnly(const std::string& fixture, std::string& log, json& start) {
+  const fs::path out = tmpDir("settle_" + fixture);
+  const int rc = solve(src("tests/fixtures/supports/" + fixture + ".yaml"), "--seed 1 --time-limit 0.001", out, log);
+  if (fs::exists(out / "report.json")) start = readJson(out / "report.json").at("supports").value("start", json());
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+  return rc;
+}
+
+// The fixture's settled start (report.json `supports.start`; a missing field fails the test).
+json settledStart(const std::string& fixture) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly(fixture, log, st), 1) << log;
+  return st.is_object() ? st : json::object();
+}
+
+// The fixture's start refused: exit 2, one line naming the file and ring.start, with `why`.
+void expectStartRefused(const std::string& fixture, const std::string& why) {
+  std::string log;
+  json st;
+  EXPECT_EQ(settleOnly(fixture, log, st), 2) << log;
+  EXPECT_NE(log.find(fixture + ".yaml: ring.start: "), std::string::npos) << log;
+  EXPECT_NE(log.find(why), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+}
+
+}  // namespace
+
+// The ring, through hole_a, swings 124 mm as it comes to hang on the card: more than an unlinked
+// ring may fall (kMaxSettleTravel), but a linked ring cannot leave the card. Before: exit 2,
+// `ring.start: nothing close under it to rest on: falls 110.3 mm (moves 123.9 mm, ...)`.
+TEST(Supports, AHookedStartThatSwingsFarStillRestsOnTheCard) {
+  const json st = settledStart("hooked-far");
+  EXPECT_GT(st.at("moved_m").get<double>(), 0.1);
+  EXPECT_EQ(st.at("support"), "card");
+  EXPECT_GT(st.at("lift_m").get<double>(), 0.0);
+}
+
+// Comes to rest after 4.1 s (the settle used to stop at 3 s: "does not come to rest within 3.0 s").
+TEST(Supports, ASlowSwingIsWaitedFor) {
+  const json st = settledStart("slow-swing");
+  EXPECT_GT(st.at("rest_time_s").get<double>(), 3.0);
+  EXPECT_LT(st.at("speed_m_s").get<double>(), 0.001);
+}
+
+// Physics wedges this ring 4.0 mm into card_bottom and it stays there: not a support a plan may
+// start from (a lift's contact is bounded at 1 mm by the plan format, the verdict's penetration
+// at 1 mm). Refused at the scenario's ring.start, one line, exit 2. Before: the solve wrote a
+// plan whose lift mark allowed 4.2 mm, which `--execute` then refused as a bad plan.json.
+TEST(Supports, ARingWedgedIntoItsSupportIsRefusedAtItsField) { expectStartRefused("wedged", "mm inside card_"); }
+
+// Through hole_a when released, through both holes at rest: the settled start is not a TakeOut
+// start any more; refused at ring.start naming both linkings.
+TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
+  expectStartRefused("relinked", "changes its linking with the holes");
+}

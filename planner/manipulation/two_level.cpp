@@ -241,6 +241,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   nlohmann::json supports = nlohmann::json::object();
   if (start.resting) supports["start"] = endJson(start, *w);
   if (goal.resting) supports["goal"] = endJson(goal, *w);
+  run.res.report.supports = supports;  // the settle's record, also in the report of a solve that fails from here on
   run.res.report.time.setup += since(run.t0);  // the settle and the free poses count as setup
   // The direct way between the free poses first. Where level 2 finds no plan on it, level 1 again
   // by way of the scenario's own poses of the resting ends (where it put the ring before physics
