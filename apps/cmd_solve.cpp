@@ -1,5 +1,5 @@
 // `tangle solve SCENARIO.yaml [--seed N] [--strategy lazy|eager] [--time-limit S] [--threads N]
-//  [--support real|fixture|START,GOAL] --out DIR
+//  [--support real|fixture|START,GOAL] [--grasps paper|faces] --out DIR
 //  [--execute [--grasp friction|weld] [--disturb "t=T|frac=F,target=ring|card,dx=..,dy=..,dz=.."]...
 //   [--no-replan] [--replan-time-limit S]]`:
 // the full two-level plan. Writes DIR/scene.xml, DIR/plan.json, DIR/report.json

@@ -36,8 +36,8 @@ inline constexpr double kLiftTurnStep = 0.05;  // rad
 inline constexpr double kMaxLiftTurn = 0.3;    // rad
 // A lift / set-down lets the ring touch its support this much deeper than it rests.
 inline constexpr double kSupportDepthSlack = 0.00025;
-// The share of the time limit the direct route between the free poses gets when the route by the
-// scenario's poses is there to try after it (two_level.cpp, solveResting).
+// The share of the time left after level 1 that level 2 gets on the direct route between the free
+// poses when the route by the scenario's poses is there to try after it (two_level.cpp).
 inline constexpr double kDirectRouteShare = 0.5;
 // A resting goal is approached by a straight translation in the goal's orientation, along the
 // free pose's offset from the settled pose, this long at most (FlipReinsert seed 1: level 1's

@@ -258,13 +258,14 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   }
   const ob::PlannerTerminationCondition whole = run.ptc;
   for (size_t k = 0;; ++k) {
-    // The direct way gets a share of the time when there is another to try.
     const bool last = k + 1 == routes.size();
-    const Clock::time_point share = run.t0 + std::chrono::duration_cast<Clock::duration>(
-                                                 (run.deadline - run.t0) * support_tuning::kDirectRouteShare);
-    run.ptc = last ? whole : ob::PlannerTerminationCondition([share, &whole] { return whole() || Clock::now() >= share; });
     RingQueryResult ring;
     if (!run.ringPathVia(*context, o, routes[k], ring)) return run.res;
+    // Level 2 on the direct way gets a share of the time left when there is another way to try.
+    const Clock::time_point now = Clock::now();
+    const Clock::time_point share = now + std::chrono::duration_cast<Clock::duration>(
+                                              (run.deadline - now) * support_tuning::kDirectRouteShare);
+    run.ptc = last ? whole : ob::PlannerTerminationCondition([share, &whole] { return whole() || Clock::now() >= share; });
     // The path: lift + level 1 + the goal's approach, each joined at its end.
     std::vector<sim::Pose> path;
     SupportSegments seg;
