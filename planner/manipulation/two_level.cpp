@@ -49,49 +49,37 @@ struct SolveRun {
   }
 
   // Level 1 from `from` to the scenario's goal (card frame, the card at `card`); false and
-  // the failure in the report when there is no path.
+  // the failure in the report when there is no path. The time until here counts as setup.
   bool ringPath(SolveContext& ctx, const sim::Pose* card, const SolveOptions& o, const sim::Pose& from,
                 bool checkPoses, RingQueryResult& ring) {
-    return ringPath(ctx, card, o, from, ctx.scenario().ringGoal, checkPoses, ring);
-  }
-  bool ringPath(SolveContext& ctx, const sim::Pose* card, const SolveOptions& o, const sim::Pose& from,
-                const sim::Pose& goal, bool checkPoses, RingQueryResult& ring) {
-    const Scenario& s = ctx.scenario();
     const std::shared_ptr<const RingWorld> world = ctx.ringWorld(card);
-    if (checkPoses) checkScenarioPoses(s, *world);
-    RingPlannerParams params;
-    params.resolution = s.resolution;
-    RingPlanner ringPlanner(world, ctx.roadmap(), params, o.seed);
+    if (checkPoses) checkScenarioPoses(ctx.scenario(), *world);
     res.report.time.setup += since(t0);
-    ring = ringPlanner.query(from, goal, ptc);
-    res.report.time.ringPlanning = ring.seconds;
-    if (ring.solved) return true;
-    fail("ring path: " + ring.failure, ptc ? FailedPhase::TimeLimit : FailedPhase::RingPlanning);
-    return false;
+    return ringPathVia(ctx, card, o, {from, ctx.scenario().ringGoal}, ring);
   }
 
-  // Level 1 through `via` (card frame, at least two poses), one query per leg, joined; the time
-  // of all legs in the report. False and the failure in the report when a leg has no path.
-  bool ringPathVia(SolveContext& ctx, const SolveOptions& o, const std::vector<sim::Pose>& via, RingQueryResult& ring) {
-    const Scenario& s = ctx.scenario();
+  // Level 1 through `via` (card frame, the card at `card`; at least two poses), one query per
+  // leg, joined; all legs' time in the report. False and the failure in the report when a leg
+  // has no path.
+  bool ringPathVia(SolveContext& ctx, const sim::Pose* card, const SolveOptions& o, const std::vector<sim::Pose>& via,
+                   RingQueryResult& ring) {
     RingPlannerParams params;
-    params.resolution = s.resolution;
-    RingPlanner ringPlanner(ctx.ringWorld(nullptr), ctx.roadmap(), params, o.seed);
-    ring = RingQueryResult{};
-    double seconds = 0;
+    params.resolution = ctx.scenario().resolution;
+    RingPlanner ringPlanner(ctx.ringWorld(card), ctx.roadmap(), params, o.seed);
     for (size_t k = 0; k + 1 < via.size(); ++k) {
       RingQueryResult leg = ringPlanner.query(via[k], via[k + 1], ptc);
-      seconds += leg.seconds;
+      res.report.time.ringPlanning += leg.seconds;
       if (!leg.solved) {
-        res.report.time.ringPlanning += seconds;
         fail("ring path: " + leg.failure, ptc ? FailedPhase::TimeLimit : FailedPhase::RingPlanning);
         return false;
       }
-      ring.path.insert(ring.path.end(), leg.path.begin() + (ring.path.empty() ? 0 : 1), leg.path.end());
+      if (k == 0) {
+        ring = std::move(leg);
+      } else {
+        ring.path.insert(ring.path.end(), leg.path.begin() + 1, leg.path.end());
+        ring.seconds += leg.seconds;
+      }
     }
-    ring.solved = true;
-    ring.seconds = seconds;
-    res.report.time.ringPlanning += seconds;
     return true;
   }
 
@@ -260,7 +248,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   for (size_t k = 0;; ++k) {
     const bool last = k + 1 == routes.size();
     RingQueryResult ring;
-    if (!run.ringPathVia(*context, o, routes[k], ring)) return run.res;
+    if (!run.ringPathVia(*context, nullptr, o, routes[k], ring)) return run.res;
     // Level 2 on the direct way gets a share of the time left when there is another way to try.
     const Clock::time_point now = Clock::now();
     const Clock::time_point share = now + std::chrono::duration_cast<Clock::duration>(
