@@ -37,10 +37,13 @@
     <!-- A small table for free goals: a rail-like top (200 x 50 mm) narrower than the ring, so a
          gripper can take a resting ring where it overhangs; in front of the card, low and to the
          robot's right, clear of every arm path of the four problems and within both arms' reach.
-         Static world body: a scenario's card_pose does not move it. docs/physics.md: why. -->
+         Static world body: a scenario's card_pose does not move it. docs/physics.md: why.
+         Contacts as the card's (scripts/gen_puzzle.py CARD_CONTACT): stiff, outranking the ring's. -->
     <body name="table" pos="0.48 -0.1 0.6">
-      <geom name="table_top" type="box" size="0.1 0.025 0.01" material="table" contype="1" conaffinity="1" condim="3"/>
-      <geom name="table_post" type="box" pos="-0.02 0 -0.305" size="0.02 0.02 0.295" material="table" contype="1" conaffinity="1"/>
+      <geom name="table_top" type="box" size="0.1 0.025 0.01" material="table" contype="1" conaffinity="1"
+            condim="4" friction="1 0.02 0.001" solref="0.005 1" priority="1"/>
+      <geom name="table_post" type="box" pos="-0.02 0 -0.305" size="0.02 0.02 0.295" material="table" contype="1" conaffinity="1"
+            condim="4" friction="1 0.02 0.001" solref="0.005 1" priority="1"/>
     </body>
     <camera name="card_close" pos="1.35 -0.55 1.35" xyaxes="0.6017 0.7987 0 -0.2856 0.2152 0.9339" fovy="40"/>
   </worldbody>

@@ -29,6 +29,13 @@ BOTTOM = -0.200
 HALF_WIDTH = 0.180
 STAND_LENGTH = 0.75     # post from the card's bottom edge to the floor in the default scene
 
+# --- the card as a support (docs/physics.md, "Stiffer supports"): its geoms outrank the ring's
+# (priority), so a ring-card contact takes these and not a mix with the ring's defaults. The
+# friction is the ring's, as the mix gave before; only the stiffness changes. MuJoCo's default
+# solref 0.02 let a hooked ring falling 38 mm go 3.9 mm into the card at the impact and rest
+# 0.15-0.43 mm deep; 0.005 (2.5 timesteps) gives 0.6-1.1 mm and 0.01-0.03 mm.
+CARD_CONTACT = 'condim="4" friction="1 0.02 0.001" solref="0.005 1" priority="1"'
+
 # Derived in derive(): the gap's end caps are spheres of TUBE_R; the free distance between them
 # along the chord is chord - 2 TUBE_R, which must be CARD_T + GAP_CLEARANCE.
 GAP_CHORD = GAP_ANGLE = TOP = None
@@ -149,7 +156,7 @@ def main():
     a('  <default>')
     a('    <default class="puzzle">')
     a('      <default class="card">')
-    a('        <geom type="box" material="card" contype="1" conaffinity="1" group="0" condim="3"/>')
+    a(f'        <geom type="box" material="card" contype="1" conaffinity="1" group="0" {CARD_CONTACT}/>')
     a('      </default>')
     a('      <default class="stand">')
     a('        <geom type="box" material="stand" contype="1" conaffinity="1" group="0"/>')

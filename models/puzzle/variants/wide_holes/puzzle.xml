@@ -4,7 +4,7 @@
   <default>
     <default class="puzzle">
       <default class="card">
-        <geom type="box" material="card" contype="1" conaffinity="1" group="0" condim="3"/>
+        <geom type="box" material="card" contype="1" conaffinity="1" group="0" condim="4" friction="1 0.02 0.001" solref="0.005 1" priority="1"/>
       </default>
       <default class="stand">
         <geom type="box" material="stand" contype="1" conaffinity="1" group="0"/>
