@@ -206,7 +206,8 @@ class Playback {
   // The ring against the plan's samples due by t. Off the plan (a disturbance): replan from here
   // once the ring has settled; what the disturbance did until then is not held against the run.
   // After a resting goal's drop (its last release) the ring is physics' to put down: it leaves the
-  // plan's ring, which stays at the drop pose, by design, and a replan would grasp it again.
+  // plan's ring, which stays at the drop pose, by design, and a replan would grasp it again. It is
+  // judged by where it comes to rest (the settled goal), not against that static ring.
   void checkSamplesDue(double t) {
     const bool dropped = plan_.goalSupport == plan::Support::Resting && hold_.holder == plan::Holder::None &&
                          nextEvent_ == plan_.events.size() && r_.releases > 0;
@@ -217,7 +218,7 @@ class Playback {
       if (!dropped && (dp > o_.replanPosition || da > o_.replanAngle))
         replanning_.request(t, "ring " + fmt("%.1f", dp * 1e3) + " mm / " + fmt("%.3f", da) +
                                    " rad off the plan at sample " + std::to_string(nextSample_));
-      if (!replanning_.pending()) measurements_.ringAtSample(ring, s, static_cast<int>(nextSample_));
+      if (!replanning_.pending() && !dropped) measurements_.ringAtSample(ring, s, static_cast<int>(nextSample_));
       ++nextSample_;
     }
   }

@@ -53,6 +53,16 @@ std::optional<Track> Search::run(SearchFailure& failure) {
   return firstGrasp(state, failure);
 }
 
+bool Search::graspable(int k) {
+  std::vector<double> state = w_.homeQpos();
+  for (Arm s : {Arm::Right, Arm::Left}) {
+    w_.robot().setArm(state, s, rest(s));
+    w_.robot().setFingers(state, s, Robot::kFingerOpen);
+  }
+  w_.setRing(state, path_[static_cast<size_t>(k)]);
+  return !candidates(k, state, std::nullopt).empty();
+}
+
 std::optional<Track> Search::resume(const ResumeState& st, SearchFailure& failure) {
   std::vector<double> state = st.qpos;
   w_.setRing(state, path_.front());

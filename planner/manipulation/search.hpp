@@ -43,6 +43,9 @@ class Search {
   std::optional<Track> run(SearchFailure& failure);
   // Replanning: the track from `st` (the ring at path[0]) to the goal.
   std::optional<Track> resume(const ResumeState& st, SearchFailure& failure);
+  // Does a grasp of either arm, from its rest pose, reach the ring at path[k] (IK and the follow
+  // check)? A route whose end no grasp reaches cannot end with a release there.
+  bool graspable(int k);
 
  private:
   // A grasp the free arm could take at a path step, and how far it would carry the ring.

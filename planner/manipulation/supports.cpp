@@ -90,6 +90,12 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
       slowSince = -1;
     }
     record();
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& con = d->contact[c];
+      const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+      if ((b1 == pz.ringBody && isSupport(w, b2)) || (b2 == pz.ringBody && isSupport(w, b1)))
+        r.impact = std::max(r.impact, -con.dist);
+    }
     if (d->qpos[pz.ringQposAdr + 2] < 0.05) break;  // on the floor already
   }
   mj_forward(m, d);
@@ -278,6 +284,40 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
                                      ", nor one with a turn up to " + std::to_string(kMaxLiftTurn).substr(0, 4) +
                                      " rad, nor the way back along its fall gives it the planner's clearance (0.5 mm) "
                                      "keeping to its support");
+}
+
+std::vector<sim::Pose> dropCandidates(const RestingEnd& end, const RingWorld& ring, const ManipWorld& w,
+                                      const std::vector<double>& robotStart) {
+  std::vector<sim::Pose> out;
+  std::vector<double> q = robotStart;
+  const double radius = ring.ringRadius();
+  // The approach's poses above the free pose (all clear), then the fall's.
+  for (size_t k = end.approach.size() - 1; k-- > 0;) {
+    const sim::Pose& p = end.approach[k];
+    if (!out.empty() && (p.p - out.back().p).norm() < kDropSpacing) continue;
+    out.push_back(p);
+  }
+  for (size_t k = end.fall.size(); k-- > 0;) {
+    const sim::Pose& p = end.fall[k];
+    if (!out.empty() && (p.p - out.back().p).norm() + radius * sim::angleBetween(p.q, out.back().q) < kDropSpacing) continue;
+    if (clearForPlanning(p, ring, w, q)) out.push_back(p);
+  }
+  return out;
+}
+
+bool landsOnGoal(const RestingEnd& end, const sim::Pose& from, const ManipWorld& w, const std::vector<double>& robotStart,
+                 RestingEnd& landed) {
+  try {
+    landed = settleRing(w, robotStart, from, "", "drop");
+  } catch (const InputError&) {
+    return false;
+  }
+  const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
+  const double off = (landed.settled.p - end.settled.p).norm() + radius * sim::angleBetween(landed.settled.q, end.settled.q);
+  if (searchDebug())
+    std::fprintf(stderr, "drop from %.1f mm above: lands %.2f mm (ring-point) from the settled goal, impact %.2f mm\n",
+                 (from.p - end.settled.p).norm() * 1e3, off * 1e3, landed.impact * 1e3);
+  return off <= kDropLanding && landed.impact <= kMaxDropImpact;
 }
 
 void findGoalApproach(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart) {

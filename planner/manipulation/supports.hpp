@@ -44,6 +44,18 @@ inline constexpr double kDirectRouteShare = 0.5;
 // last edge turned the ring 0.64 rad in its final 15 mm beside the card, and no grasp that can
 // let go there kept its IK through the turn).
 inline constexpr double kGoalApproach = 0.02;
+// A resting goal whose free pose no grasp reaches (CenterHook's, flush against the card) is let
+// go of where the scenario put it: the settle fell from there, and physics falls the same way.
+// Only when that fall went no deeper into the support than this (the verdict's 1 mm less a
+// margin; 0.63 mm for CenterHook's 38 mm fall on the stiff card, docs/physics.md).
+inline constexpr double kMaxDropImpact = 0.00075;
+// Lower on that fall is better (a shorter fall lands nearer and softer): poses of the fall with
+// the planner's clearance, lowest first, at least kDropSpacing of ring-point travel apart, each
+// let go of at rest in a settle of its own, until one lands within kDropLanding (m, rad x ring
+// radius) of the settled goal no deeper than kMaxDropImpact; at most kDropTries settles.
+inline constexpr double kDropSpacing = 0.003;
+inline constexpr double kDropLanding = 0.001;
+inline constexpr int kDropTries = 6;
 }  // namespace support_tuning
 
 // One end of the ring's path on a resting support. Poses in the card frame.
@@ -54,6 +66,7 @@ struct RestingEnd {
   double restTime = 0;                     // s simulated until at rest
   double speed = 0, spin = 0;              // at the end of the settle
   double depth = 0;                        // deepest ring-support contact at rest (m)
+  double impact = 0;                       // deepest ring-support contact during the settle (m)
   double lift = 0;                         // m of ring-point travel from settled to free
   std::vector<sim::Pose> way;              // settled .. free, steps <= kLiftStep of ring-point travel
   std::vector<sim::Pose> fall;             // the settle's poses, given .. settled, ~kLiftStep apart
@@ -83,6 +96,16 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
 // clearance (as findFreePose's). Fills end.approach (far end .. free); just the free pose when
 // not one step is clear.
 void findGoalApproach(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, const std::vector<double>& robotStart);
+
+// Poses of a resting goal's fall (end.fall, given .. settled) that level 1 and the follow check
+// clear, lowest first, kDropSpacing apart: where the last release may let physics take it.
+std::vector<sim::Pose> dropCandidates(const RestingEnd& end, const RingWorld& ring, const ManipWorld& w,
+                                      const std::vector<double>& robotStart);
+
+// Does the ring, let go of at rest at `from`, come to rest within kDropLanding of end.settled and
+// no deeper than kMaxDropImpact on the way (a settle of its own)? `landed` gets that settle.
+bool landsOnGoal(const RestingEnd& end, const sim::Pose& from, const ManipWorld& w, const std::vector<double>& robotStart,
+                 RestingEnd& landed);
 
 // The straight line from `a` to `b` (position linear, orientation slerp) in steps of at most
 // `step` of ring-point travel (|dp| + radius * angle), both ends included.

@@ -185,6 +185,7 @@ nlohmann::json endJson(const RestingEnd& e, const ManipWorld& w) {
           {"rest_time_s", e.restTime},
           {"speed_m_s", e.speed},
           {"depth_m", e.depth},
+          {"impact_depth_m", e.impact},
           {"lift_m", e.lift},
           {"approach_m", e.approach.empty() ? 0.0 : (e.approach.front().p - e.free.p).norm()},
           {"touching", e.touching}};
@@ -231,30 +232,94 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   if (goal.resting) supports["goal"] = endJson(goal, *w);
   run.res.report.supports = supports;  // the settle's record, also in the report of a solve that fails from here on
   run.res.report.time.setup += since(run.t0);  // the settle and the free poses count as setup
-  // The direct way between the free poses first. Where level 2 finds no plan on it, level 1 again
-  // by way of the scenario's own poses of the resting ends (where it put the ring before physics
-  // moved it): CenterHook's ring settles nearly flush against the card, where one grasp holds it
-  // and the direct path turns it into the card; put back where the scenario had it, the others
-  // reach it (docs/physics.md).
-  std::vector<std::vector<sim::Pose>> routes{{ends.ringStart, ends.ringGoal}};
-  {
+  // The routes, tried in turn (report.json `supports.route`):
+  // - "direct": level 1 between the free poses, then the goal's approach;
+  // - "by the scenario's poses": by way of where the scenario put the resting ends before physics
+  //   moved them: CenterHook's ring settles nearly flush against the card, where one grasp holds
+  //   it and the direct path turns it into the card; put back where the scenario had it, the
+  //   others reach it (docs/physics.md);
+  // - "drop" (and the same by the start's scenario pose), only where no grasp reaches the goal's
+  //   free pose (the routes ending there are then not tried): to a pose higher on the goal's
+  //   approach or on its fall, let go of there (dropCandidates, landsOnGoal).
+  struct Route {
+    std::vector<sim::Pose> via;
+    const char* name;
+    bool drop;
+  };
+  std::vector<Route> routes;
+  const bool startGiven = start.resting && rw->isValid(s.ringStart);
+  auto graspable = [&](const sim::Pose& inCard) {
+    plan::SolveReport probe;
+    Search at(*w, {w->cardPose() * inCard}, o, run.ptc, probe);
+    const bool any = at.graspable(0);
+    run.res.report.graspsEvaluated += probe.graspsEvaluated;
+    run.res.report.time.graspSearch += probe.time.graspSearch;
+    return any;
+  };
+  const bool freeReachable = !goal.resting || graspable(goal.free);
+  if (freeReachable) {
+    routes.push_back({{ends.ringStart, ends.ringGoal}, "direct", false});
     std::vector<sim::Pose> via{ends.ringStart};
-    if (start.resting && rw->isValid(s.ringStart)) via.push_back(s.ringStart);
+    if (startGiven) via.push_back(s.ringStart);
     if (goal.resting && rw->isValid(s.ringGoal)) via.push_back(s.ringGoal);
     via.push_back(ends.ringGoal);
-    if (via.size() > 2) routes.push_back(via);
+    if (via.size() > 2) routes.push_back({via, "by the scenario's poses", false});
   }
+  std::optional<sim::Pose> dropAt;
+  std::vector<sim::Pose> dropApproach;  // far end .. dropAt when the drop is on the goal's approach
+  RestingEnd landed;
+  if (!freeReachable) {
+    const auto tDrop = Clock::now();
+    const double probed = run.res.report.time.graspSearch;
+    int tries = 0;
+    for (const sim::Pose& p : dropCandidates(goal, *rw, *w, robot)) {
+      if (tries >= support_tuning::kDropTries || run.ptc()) break;
+      if (!graspable(p)) continue;
+      ++tries;
+      if (landsOnGoal(goal, p, *w, robot, landed)) {
+        dropAt = p;
+        break;
+      }
+    }
+    if (searchDebug()) std::fprintf(stderr, "resting goal: no grasp reaches its free pose; drop %s\n", dropAt ? "found" : "none");
+    if (dropAt) {
+      // On the approach: level 1 to its far end, then straight in as far as the drop pose.
+      for (size_t j = 0; j + 1 < goal.approach.size(); ++j)
+        if ((goal.approach[j].p - dropAt->p).norm() < 1e-12) dropApproach.assign(goal.approach.begin(), goal.approach.begin() + j + 1);
+      const sim::Pose levelOneEnd = dropApproach.empty() ? *dropAt : dropApproach.front();
+      routes.push_back({{ends.ringStart, levelOneEnd}, "drop", true});
+      if (startGiven) routes.push_back({{ends.ringStart, s.ringStart, levelOneEnd}, "drop, by the start's scenario pose", true});
+      supports["goal"]["drop_from"] = (w->cardPose() * *dropAt).toArray7();
+      supports["goal"]["drop_height_m"] = (w->cardPose() * *dropAt).p.z() - (w->cardPose() * goal.settled).p.z();
+      supports["goal"]["drop_impact_depth_m"] = landed.impact;
+      supports["goal"]["drop_lands_m"] = (landed.settled.p - goal.settled.p).norm();
+      supports["goal"]["drop_lands_rad"] = sim::angleBetween(landed.settled.q, goal.settled.q);
+      run.res.report.supports = supports;
+    }
+    // The drop's settles count as setup, its grasp probes as grasp search.
+    run.res.report.time.setup += since(tDrop) - (run.res.report.time.graspSearch - probed);
+  }
+  if (routes.empty())
+    return run.fail("no grasp of either arm reaches the ring at the resting goal's free pose, nor at a pose of its fall "
+                    "from which physics lands it on the settled goal",
+                    FailedPhase::GraspSearch);
   const ob::PlannerTerminationCondition whole = run.ptc;
   for (size_t k = 0;; ++k) {
+    const Route& route = routes[k];
     const bool last = k + 1 == routes.size();
     RingQueryResult ring;
-    if (!run.ringPathVia(*context, nullptr, o, routes[k], ring)) return run.res;
-    // Level 2 on the direct way gets a share of the time left when there is another way to try.
+    if (!run.ringPathVia(*context, nullptr, o, route.via, ring)) {
+      if (last || whole()) return run.res;
+      run.res.report.failure.clear();
+      run.res.report.failedPhase = FailedPhase::None;
+      continue;
+    }
+    // Level 2 on a route gets a share of the time left when there is another route to try.
     const Clock::time_point now = Clock::now();
     const Clock::time_point share = now + std::chrono::duration_cast<Clock::duration>(
                                               (run.deadline - now) * support_tuning::kDirectRouteShare);
     run.ptc = last ? whole : ob::PlannerTerminationCondition([share, &whole] { return whole() || Clock::now() >= share; });
-    // The path: lift + level 1 + the goal's approach, each joined at its end.
+    // The path: lift + level 1 + the goal's approach (not for a drop on its fall).
     std::vector<sim::Pose> path;
     SupportSegments seg;
     if (start.resting) {
@@ -264,21 +329,28 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     }
     path.insert(path.end(), ring.path.begin(), ring.path.end());
     if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
-    if (goal.resting) path.insert(path.end(), goal.approach.begin() + 1, goal.approach.end());
-    supports["route"] = k == 0 ? "direct" : "by the scenario's poses";
+    if (goal.resting && !route.drop) path.insert(path.end(), goal.approach.begin() + 1, goal.approach.end());
+    if (route.drop && dropApproach.size() > 1) path.insert(path.end(), dropApproach.begin() + 1, dropApproach.end());
+    // Replans go where this route goes.
+    if (goal.resting) {
+      context->setRingGoal(route.drop ? (dropApproach.empty() ? *dropAt : dropApproach.front()) : ends.ringGoal);
+      context->setGoalApproach(route.drop ? (dropApproach.empty() ? std::vector<sim::Pose>{*dropAt} : dropApproach) : goal.approach);
+    }
+    supports["route"] = route.name;
     run.res.report.supports = supports;
     SolveResult r = levelTwo(run, s, *w, path, o, plan::Hold{},
                              [](Search& search, SearchFailure& why) { return search.run(why); }, seg);
     run.ptc = whole;
     if (r.success()) {
       run.res = std::move(r);
-      run.markSupportContacts(run.worldPath(path, *w), seg, start, goal, *w);
+      RestingEnd releasedAt = goal;
+      if (route.drop) releasedAt.free = *dropAt;
+      run.markSupportContacts(run.worldPath(path, *w), seg, start, releasedAt, *w);
       return run.res;
     }
     if (last || whole()) return r;
     if (searchDebug())
-      std::fprintf(stderr, "resting ends: no plan on the direct path (%s); again by the scenario's poses\n",
-                   r.report.failure.c_str());
+      std::fprintf(stderr, "resting ends: no plan on the route '%s' (%s); next\n", route.name, r.report.failure.c_str());
     run.res.report.failure.clear();
     run.res.report.failedPhase = FailedPhase::None;
   }
