@@ -250,6 +250,7 @@ class Playback {
     r_.finalRing = bodyPose(d_, scene_.puzzle.ringBody);
     r_.finalPositionError = (r_.finalRing.p - r_.goalRing.p).norm();
     r_.finalAngleError = sim::angleBetween(r_.finalRing.q, r_.goalRing.q);
+    r_.finalTiltTwist = sim::tiltAndTwist(r_.goalRing.q, r_.finalRing.q, Eigen::Vector3d::UnitZ());
     r_.finalSpeed = Eigen::Vector3d(d_->qvel + scene_.ringDof).norm();
     r_.finalSpin = Eigen::Vector3d(d_->qvel + scene_.ringDof + 3).norm();
     static_cast<Measured&>(r_) = measurements_.finish(servos_, plan_);

@@ -104,6 +104,7 @@ struct ExecutionResult : Measured {
 
   sim::Pose finalRing, goalRing;
   double finalPositionError = 0, finalAngleError = 0;
+  sim::TiltTwist finalTiltTwist;  // finalAngleError split about the ring's own axis (its z)
   double finalSpeed = 0, finalSpin = 0;  // m/s, rad/s: the ring at the end of the settle
   std::string graspMode;                 // "friction" or "weld"
   SupportRecord startSupport, goalSupport;

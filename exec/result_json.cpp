@@ -20,6 +20,8 @@ nlohmann::json ExecutionResult::toJson() const {
                      {"goal", goalRing.toArray7()},
                      {"position_error_m", finalPositionError},
                      {"angle_error_rad", finalAngleError},
+                     {"tilt_rad", finalTiltTwist.tilt},
+                     {"twist_rad", finalTiltTwist.twist},
                      {"max_position_error_m", options.maxFinalPosition},
                      {"max_angle_error_rad", options.maxFinalAngle},
                      {"speed_m_s", finalSpeed},

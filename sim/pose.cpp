@@ -1,5 +1,7 @@
 #include "sim/pose.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "sim/error.hpp"
@@ -59,6 +61,17 @@ void quatOmplToMujoco(const double xyzw[4], double wxyz[4]) {
 double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
   return 2.0 * std::acos(d);
+}
+
+TiltTwist tiltAndTwist(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d n = axis.normalized();
+  const Eigen::Quaterniond rel = (a.normalized().inverse() * b.normalized()).normalized();  // in a's frame
+  TiltTwist r;
+  r.tilt = std::acos(std::clamp(n.dot(rel * n), -1.0, 1.0));
+  // Swing-twist: the twist is rel's projection onto rotations about n.
+  const double along = rel.vec().dot(n);
+  r.twist = 2.0 * std::atan2(std::abs(along), std::abs(rel.w()));
+  return r;
 }
 
 Eigen::Quaterniond axisAngle(const Eigen::Vector3d& axis, double angle) {

@@ -38,6 +38,13 @@ void quatOmplToMujoco(const double xyzw[4], double wxyz[4]);
 
 // Rotation angle between two orientations, in [0, pi].
 double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+// The rotation from `a` to `b` split about `axis` (in a's body frame): the angle between the
+// axis as a and b carry it (tilt) and the turn about it that is left (twist), both in [0, pi].
+// A ring's rest on a bar can differ in twist about its own axis where friction holds any.
+struct TiltTwist {
+  double tilt = 0, twist = 0;
+};
+TiltTwist tiltAndTwist(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, const Eigen::Vector3d& axis);
 
 // Axis-angle rotation helper for readable test and scenario code.
 Eigen::Quaterniond axisAngle(const Eigen::Vector3d& axis, double angle);

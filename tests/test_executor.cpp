@@ -700,3 +700,22 @@ TEST(executeCommand, PassingAndFailingRuns) {
   EXPECT_EQ(runTangle("execute '" + broken.string() + "'", &out), 2) << out;
   EXPECT_NE(out.find("samples[5].q"), std::string::npos) << out;
 }
+
+// The final-pose report splits the ring's orientation error about its own axis: a turn about
+// that axis is all twist, a turn about an axis across it all tilt, and a mix splits as composed.
+TEST(finalPose, TiltAndTwistSplitAboutTheRingsAxis) {
+  const Eigen::Quaterniond goal(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  const auto spun = tangle::sim::tiltAndTwist(goal, goal * Eigen::Quaterniond(Eigen::AngleAxisd(0.06, z)), z);
+  EXPECT_NEAR(spun.twist, 0.06, 1e-9);
+  EXPECT_NEAR(spun.tilt, 0.0, 1e-7);
+  const auto tipped = tangle::sim::tiltAndTwist(goal, goal * Eigen::Quaterniond(Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitX())), z);
+  EXPECT_NEAR(tipped.tilt, 0.04, 1e-9);
+  EXPECT_NEAR(tipped.twist, 0.0, 1e-9);
+  const Eigen::Quaterniond both = goal * Eigen::Quaterniond(Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitY())) *
+                                  Eigen::Quaterniond(Eigen::AngleAxisd(0.1, z));
+  const auto mixed = tangle::sim::tiltAndTwist(goal, both, z);
+  EXPECT_NEAR(mixed.tilt, 0.04, 1e-9);
+  EXPECT_NEAR(mixed.twist, 0.1, 1e-9);
+  EXPECT_LE(mixed.tilt, tangle::sim::angleBetween(goal, both) + 1e-12);
+}
