@@ -222,10 +222,6 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   if (start.resting) ends.ringStart = start.free;
   if (goal.resting) ends.ringGoal = goal.approach.front();  // level 1 ends where the approach begins
   checkScenarioPoses(ends, *rw);
-  if (goal.resting) {
-    context->setRingGoal(ends.ringGoal);
-    context->setGoalApproach(goal.approach);
-  }
   if (start.resting) context->setRestingStart(start);
   nlohmann::json supports = nlohmann::json::object();
   if (start.resting) supports["start"] = endJson(start, *w);
@@ -244,7 +240,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   struct Route {
     std::vector<sim::Pose> via;
     const char* name;
-    bool drop;
+    std::vector<sim::Pose> approach;  // a resting goal's: level 1's end .. where the last release is
   };
   std::vector<Route> routes;
   const bool startGiven = start.resting && rw->isValid(s.ringStart);
@@ -258,15 +254,14 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
   };
   const bool freeReachable = !goal.resting || graspable(goal.free);
   if (freeReachable) {
-    routes.push_back({{ends.ringStart, ends.ringGoal}, "direct", false});
+    routes.push_back({{ends.ringStart, ends.ringGoal}, "direct", goal.approach});
     std::vector<sim::Pose> via{ends.ringStart};
     if (startGiven) via.push_back(s.ringStart);
     if (goal.resting && rw->isValid(s.ringGoal)) via.push_back(s.ringGoal);
     via.push_back(ends.ringGoal);
-    if (via.size() > 2) routes.push_back({via, "by the scenario's poses", false});
+    if (via.size() > 2) routes.push_back({via, "by the scenario's poses", goal.approach});
   }
   std::optional<sim::Pose> dropAt;
-  std::vector<sim::Pose> dropApproach;  // far end .. dropAt when the drop is on the goal's approach
   RestingEnd landed;
   if (!freeReachable) {
     const auto tDrop = Clock::now();
@@ -284,11 +279,12 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     if (searchDebug()) std::fprintf(stderr, "resting goal: no grasp reaches its free pose; drop %s\n", dropAt ? "found" : "none");
     if (dropAt) {
       // On the approach: level 1 to its far end, then straight in as far as the drop pose.
+      std::vector<sim::Pose> approach{*dropAt};
       for (size_t j = 0; j + 1 < goal.approach.size(); ++j)
-        if ((goal.approach[j].p - dropAt->p).norm() < 1e-12) dropApproach.assign(goal.approach.begin(), goal.approach.begin() + j + 1);
-      const sim::Pose levelOneEnd = dropApproach.empty() ? *dropAt : dropApproach.front();
-      routes.push_back({{ends.ringStart, levelOneEnd}, "drop", true});
-      if (startGiven) routes.push_back({{ends.ringStart, s.ringStart, levelOneEnd}, "drop, by the start's scenario pose", true});
+        if ((goal.approach[j].p - dropAt->p).norm() < 1e-12) approach.assign(goal.approach.begin(), goal.approach.begin() + j + 1);
+      routes.push_back({{ends.ringStart, approach.front()}, "drop", approach});
+      if (startGiven)
+        routes.push_back({{ends.ringStart, s.ringStart, approach.front()}, "drop, by the start's scenario pose", approach});
       supports["goal"]["drop_from"] = (w->cardPose() * *dropAt).toArray7();
       supports["goal"]["drop_height_m"] = (w->cardPose() * *dropAt).p.z() - (w->cardPose() * goal.settled).p.z();
       supports["goal"]["drop_impact_depth_m"] = landed.impact;
@@ -319,7 +315,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     const Clock::time_point share = now + std::chrono::duration_cast<Clock::duration>(
                                               (run.deadline - now) * support_tuning::kDirectRouteShare);
     run.ptc = last ? whole : ob::PlannerTerminationCondition([share, &whole] { return whole() || Clock::now() >= share; });
-    // The path: lift + level 1 + the goal's approach (not for a drop on its fall).
+    // The path: lift + level 1 + the route's approach to the last release.
     std::vector<sim::Pose> path;
     SupportSegments seg;
     if (start.resting) {
@@ -329,12 +325,10 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     }
     path.insert(path.end(), ring.path.begin(), ring.path.end());
     if (start.resting) seg.liftEnd = static_cast<int>(path.size() - ring.path.size());
-    if (goal.resting && !route.drop) path.insert(path.end(), goal.approach.begin() + 1, goal.approach.end());
-    if (route.drop && dropApproach.size() > 1) path.insert(path.end(), dropApproach.begin() + 1, dropApproach.end());
-    // Replans go where this route goes.
     if (goal.resting) {
-      context->setRingGoal(route.drop ? (dropApproach.empty() ? *dropAt : dropApproach.front()) : ends.ringGoal);
-      context->setGoalApproach(route.drop ? (dropApproach.empty() ? std::vector<sim::Pose>{*dropAt} : dropApproach) : goal.approach);
+      path.insert(path.end(), route.approach.begin() + 1, route.approach.end());
+      context->setRingGoal(route.approach.front());  // replans go where this route goes
+      context->setGoalApproach(route.approach);
     }
     supports["route"] = route.name;
     run.res.report.supports = supports;
@@ -344,7 +338,7 @@ SolveResult solveResting(const Scenario& s, const SolveOptions& o) {
     if (r.success()) {
       run.res = std::move(r);
       RestingEnd releasedAt = goal;
-      if (route.drop) releasedAt.free = *dropAt;
+      if (goal.resting) releasedAt.free = route.approach.back();
       run.markSupportContacts(run.worldPath(path, *w), seg, start, releasedAt, *w);
       return run.res;
     }
