@@ -39,13 +39,18 @@ Search::Search(const ManipWorld& w, std::vector<sim::Pose> path, const SolveOpti
   }
 }
 
-std::optional<Track> Search::run(SearchFailure& failure) {
+std::vector<double> Search::restState(const sim::Pose& ring) const {
   std::vector<double> state = w_.homeQpos();
   for (Arm s : {Arm::Right, Arm::Left}) {
     w_.robot().setArm(state, s, rest(s));
     w_.robot().setFingers(state, s, Robot::kFingerOpen);
   }
-  w_.setRing(state, path_.front());
+  w_.setRing(state, ring);
+  return state;
+}
+
+std::optional<Track> Search::run(SearchFailure& failure) {
+  const std::vector<double> state = restState(path_.front());
   if (const auto c = w_.checkFollow(state, std::nullopt, false, supports_.depthAt(0)); !c.valid) {
     failure = {"the robot's rest pose collides at the start: " + w_.describeFollow(c), FailedPhase::FirstGrasp};
     return std::nullopt;
@@ -54,13 +59,7 @@ std::optional<Track> Search::run(SearchFailure& failure) {
 }
 
 bool Search::graspable(int k) {
-  std::vector<double> state = w_.homeQpos();
-  for (Arm s : {Arm::Right, Arm::Left}) {
-    w_.robot().setArm(state, s, rest(s));
-    w_.robot().setFingers(state, s, Robot::kFingerOpen);
-  }
-  w_.setRing(state, path_[static_cast<size_t>(k)]);
-  return !candidates(k, state, std::nullopt).empty();
+  return !candidates(k, restState(path_[static_cast<size_t>(k)]), std::nullopt).empty();
 }
 
 std::optional<Track> Search::resume(const ResumeState& st, SearchFailure& failure) {

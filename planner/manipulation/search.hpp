@@ -72,6 +72,8 @@ class Search {
                                     std::optional<Arm> holder, mjData* d) const;
   std::vector<ArmQ> seeds(Arm s, const std::vector<double>& state, std::optional<Arm> holder) const;
   SearchFailure searchFailure() const;  // after the candidates ran out (or the time)
+  // Both arms at rest, fingers open, the ring at `ring`: where a search starts.
+  std::vector<double> restState(const sim::Pose& ring) const;
 
   // moves.cpp: the moves a track is made of.
   bool approach(Track& t, Arm s, const Grasp& g, const std::vector<double>& from, const std::vector<double>& graspState,
