@@ -1,7 +1,6 @@
 #include "sim/pose.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 
 #include "sim/error.hpp"

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "planner/manipulation/search.hpp"  // searchDebug: the one TANGLE_DEBUG switch
+#include "planner/object/roadmap.hpp"       // ringTravel
 #include "sim/error.hpp"
 
 namespace tangle::planner {
@@ -71,7 +72,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
   auto record = [&] {
     std::vector<double> q(d->qpos, d->qpos + m->nq);
     const sim::Pose p = w.cardPose().inverse() * pz.ringPose(q);
-    if (r.fall.empty() || (p.p - r.fall.back().p).norm() + radius * sim::angleBetween(p.q, r.fall.back().q) >= kLiftStep)
+    if (r.fall.empty() || ringTravel(p, r.fall.back(), radius) >= kLiftStep)
       r.fall.push_back(p);
   };
   record();
@@ -168,7 +169,7 @@ RestingEnd settleRing(const ManipWorld& w, const std::vector<double>& robotStart
 }
 
 std::vector<sim::Pose> straightLine(const sim::Pose& a, const sim::Pose& b, double step, double radius) {
-  const double len = (b.p - a.p).norm() + radius * sim::angleBetween(a.q, b.q);
+  const double len = ringTravel(a, b, radius);
   const int n = std::max(1, static_cast<int>(std::ceil(len / step - 1e-9)));
   std::vector<sim::Pose> out;
   for (int k = 0; k < n; ++k) {
@@ -239,7 +240,7 @@ void findFreePose(RestingEnd& end, const RingWorld& ring, const ManipWorld& w, c
                      field.c_str(), travel * 1e3, k, end.fall.size());
       break;
     }
-    travel += (p.p - way.back().p).norm() + radius * sim::angleBetween(p.q, way.back().q);
+    travel += ringTravel(p, way.back(), radius);
     way.insert(way.end(), step.begin() + 1, step.end());
     if (clear(p)) {
       end.free = p;
@@ -299,7 +300,7 @@ std::vector<sim::Pose> dropCandidates(const RestingEnd& end, const RingWorld& ri
   }
   for (size_t k = end.fall.size(); k-- > 0;) {
     const sim::Pose& p = end.fall[k];
-    if (!out.empty() && (p.p - out.back().p).norm() + radius * sim::angleBetween(p.q, out.back().q) < kDropSpacing) continue;
+    if (!out.empty() && ringTravel(p, out.back(), radius) < kDropSpacing) continue;
     if (clearForPlanning(p, ring, w, q)) out.push_back(p);
   }
   return out;
@@ -313,7 +314,7 @@ bool landsOnGoal(const RestingEnd& end, const sim::Pose& from, const ManipWorld&
     return false;
   }
   const double radius = w.puzzle().ring.centreRadius + w.puzzle().ring.tubeRadius;
-  const double off = (landed.settled.p - end.settled.p).norm() + radius * sim::angleBetween(landed.settled.q, end.settled.q);
+  const double off = ringTravel(landed.settled, end.settled, radius);
   if (searchDebug())
     std::fprintf(stderr, "drop from %.1f mm above: lands %.2f mm (ring-point) from the settled goal, impact %.2f mm\n",
                  (from.p - end.settled.p).norm() * 1e3, off * 1e3, landed.impact * 1e3);
