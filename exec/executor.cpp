@@ -257,7 +257,9 @@ class Playback {
     r_.goalSupport.planned = plan::nameString(plan_.goalSupport);
     r_.goalSupport.fixture = m_->eq_active[mj_name2id(m_, mjOBJ_EQUALITY, "ring_fixture")] != 0;
     r_.goalSupport.touching = ringTouches(m_, d_, scene_);
-    r_.reasons = verdict(r_, r_.finalPositionError, r_.finalAngleError, r_.finalSpeed, o_, m_, d_);
+    const FinalRingError final{r_.finalPositionError, r_.finalAngleError, r_.finalTiltTwist,
+                               plan_.goalSupport == plan::Support::Resting, r_.finalSpeed};
+    r_.reasons = verdict(r_, final, o_, m_, d_);
     if (plan_.goalSupport == plan::Support::Resting) {  // at rest on what carries it: not the robot, not the floor
       const auto& touch = r_.goalSupport.touching;
       const bool carried = std::any_of(touch.begin(), touch.end(), [](const std::string& c) { return c != "robot" && c != "world"; });

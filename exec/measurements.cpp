@@ -159,15 +159,21 @@ Measured Measurements::finish(const Servos& servos, const plan::Plan& p) const {
   return r;
 }
 
-std::vector<std::string> verdict(const Measured& r, double finalPositionError, double finalAngleError,
-                                 double finalSpeed, const VerdictLimits& o, const mjModel* m, const mjData* d) {
+std::vector<std::string> verdict(const Measured& r, const FinalRingError& f, const VerdictLimits& o, const mjModel* m,
+                                 const mjData* d) {
   std::vector<std::string> reasons = r.graspFailures;
-  if (finalPositionError > o.maxFinalPosition)
-    reasons.push_back("final ring position " + fmt("%.2f", finalPositionError * 1e3) + " mm from the goal (max " +
+  if (f.position > o.maxFinalPosition)
+    reasons.push_back("final ring position " + fmt("%.2f", f.position * 1e3) + " mm from the goal (max " +
                       fmt("%.2f", o.maxFinalPosition * 1e3) + " mm)");
-  if (finalAngleError > o.maxFinalAngle)
-    reasons.push_back("final ring orientation " + fmt("%.4f", finalAngleError) + " rad from the goal (max " +
+  if (!f.resting && f.angle > o.maxFinalAngle)
+    reasons.push_back("final ring orientation " + fmt("%.4f", f.angle) + " rad from the goal (max " +
                       fmt("%.4f", o.maxFinalAngle) + " rad)");
+  if (f.resting && f.split.tilt > o.maxFinalAngle)
+    reasons.push_back("final ring tilted " + fmt("%.4f", f.split.tilt) + " rad from the resting goal (max " +
+                      fmt("%.4f", o.maxFinalAngle) + " rad)");
+  if (f.resting && f.split.twist > o.maxRestTwist)
+    reasons.push_back("final ring turned " + fmt("%.4f", f.split.twist) +
+                      " rad about its own axis from the resting goal (max " + fmt("%.4f", o.maxRestTwist) + " rad)");
   if (r.maxPenetration > o.maxPenetration)
     reasons.push_back("penetration " + fmt("%.2f", r.maxPenetration * 1e3) + " mm at t = " +
                       fmt("%.3f", r.penetrationTime) + " s: " + r.penetrationPair + " (max " +
@@ -181,8 +187,8 @@ std::vector<std::string> verdict(const Measured& r, double finalPositionError, d
       reasons.push_back("the ring slipped " + fmt("%.2f", h.maxSlip * 1e3) + " mm / " + fmt("%.4f", h.maxSlipAngle) +
                         " rad in the " + h.arm + " hold from t = " + fmt("%.3f", h.tGrasp) + " s (max " +
                         fmt("%.2f", o.maxSlip * 1e3) + " mm / " + fmt("%.4f", o.maxSlipAngle) + " rad)");
-  if (finalSpeed > o.maxFinalSpeed)
-    reasons.push_back("the ring still moves at the end: " + fmt("%.2f", finalSpeed * 1e3) + " mm/s (max " +
+  if (f.speed > o.maxFinalSpeed)
+    reasons.push_back("the ring still moves at the end: " + fmt("%.2f", f.speed * 1e3) + " mm/s (max " +
                       fmt("%.2f", o.maxFinalSpeed * 1e3) + " mm/s)");
   if (r.ringDeviation > o.maxRingDeviation)
     reasons.push_back("ring " + fmt("%.2f", r.ringDeviation * 1e3) + " mm off the plan's ring path at sample " +

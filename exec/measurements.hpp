@@ -13,6 +13,7 @@
 #include "exec/scene.hpp"
 #include "exec/servos.hpp"
 #include "plan/plan.hpp"
+#include "sim/pose.hpp"
 
 namespace tangle::exec {
 
@@ -71,7 +72,13 @@ struct Measured {
 // The verdict's thresholds (ExecOptions).
 struct VerdictLimits {
   double maxFinalPosition = 0.005;        // m, final ring pose vs goal_ring
-  double maxFinalAngle = 0.05;            // rad
+  double maxFinalAngle = 0.05;            // rad (a resting goal: its tilt, the turn off the ring's own axis)
+  // rad, a resting goal's twist (the turn about the ring's own axis). Physics leaves it free: a
+  // ring rests wherever friction stops it about its axis (CenterHook's settled goal placed at
+  // twists of +-0.05 .. +-1 rad rests there, turning at most 0.035 rad; docs/physics.md), so
+  // how the hand let go sets it, not the support. The bound keeps the gap within 0.2 x the
+  // ring's radius of where the goal has it.
+  double maxRestTwist = 0.2;
   double maxPenetration = 0.001;          // m
   double maxRingDeviation = 0.01;         // m, ring vs the plan's ring at every sample time
   double maxRingDeviationAngle = 0.1;     // rad
@@ -127,10 +134,17 @@ sim::Pose ringInTool(const mjData* d, const ExecScene& scene, plan::Arm a);
 // What the ring touches now (categories of the other bodies, sorted, once each).
 std::vector<std::string> ringTouches(const mjModel* m, const mjData* d, const ExecScene& scene);
 
-// The verdict's reasons (empty: passed) from the final ring error and speed, the measurements
-// and the final state of d.
-std::vector<std::string> verdict(const Measured& m, double finalPositionError, double finalAngleError,
-                                 double finalSpeed, const VerdictLimits& limits, const mjModel* model,
-                                 const mjData* d);
+// The ring at the end against the goal.
+struct FinalRingError {
+  double position = 0, angle = 0;  // m, rad
+  sim::TiltTwist split;            // angle split about the ring's own axis
+  bool resting = false;            // a resting goal: tilt and twist are bounded apart
+  double speed = 0;                // m/s
+};
+
+// The verdict's reasons (empty: passed) from the final ring error, the measurements and the
+// final state of d.
+std::vector<std::string> verdict(const Measured& m, const FinalRingError& final, const VerdictLimits& limits,
+                                 const mjModel* model, const mjData* d);
 
 }  // namespace tangle::exec

@@ -24,6 +24,7 @@ nlohmann::json ExecutionResult::toJson() const {
                      {"twist_rad", finalTiltTwist.twist},
                      {"max_position_error_m", options.maxFinalPosition},
                      {"max_angle_error_rad", options.maxFinalAngle},
+                     {"max_rest_twist_rad", options.maxRestTwist},
                      {"speed_m_s", finalSpeed},
                      {"spin_rad_s", finalSpin},
                      {"max_speed_m_s", options.maxFinalSpeed},

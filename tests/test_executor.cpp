@@ -719,3 +719,26 @@ TEST(finalPose, TiltAndTwistSplitAboutTheRingsAxis) {
   EXPECT_NEAR(mixed.twist, 0.1, 1e-9);
   EXPECT_LE(mixed.tilt, tangle::sim::angleBetween(goal, both) + 1e-12);
 }
+
+// A resting goal bounds the tilt as any goal bounds the orientation, and the twist about the
+// ring's own axis, which physics leaves free, by maxRestTwist; a fixture goal bounds the whole turn.
+TEST(finalPose, ARestingGoalBoundsTiltAndTwistApart) {
+  const ModelPtr m = loadModel(std::string(TANGLE_SOURCE_DIR) + "/models/puzzle/ring_card.xml");
+  const DataPtr d = makeData(m.get());
+  const Measured none;
+  const VerdictLimits limits;
+  auto reasons = [&](double tilt, double twist, bool resting) {
+    FinalRingError f;
+    f.split = {tilt, twist};
+    f.angle = std::hypot(tilt, twist);  // an upper bound is enough here
+    f.resting = resting;
+    std::string all;
+    for (const std::string& r : verdict(none, f, limits, m.get(), d.get())) all += r + "\n";
+    return all;
+  };
+  EXPECT_EQ(reasons(0.01, 0.15, true), "");
+  EXPECT_NE(reasons(0.01, 0.25, true).find("about its own axis"), std::string::npos);
+  EXPECT_NE(reasons(0.06, 0.0, true).find("tilted 0.0600 rad"), std::string::npos);
+  EXPECT_NE(reasons(0.01, 0.15, false).find("final ring orientation"), std::string::npos);
+  EXPECT_EQ(reasons(0.01, 0.04, false), "");
+}
