@@ -268,6 +268,18 @@ int settleOnly(const std::string& fixture, std::string& log, json& start) {
   return rc;
 }
 
+// The fixture's settled goal (a fixture start): report.json `supports.goal`.
+json settledGoal(const std::string& fixture) {
+  const fs::path out = tmpDir("settle_" + fixture);
+  std::string log;
+  EXPECT_EQ(solve(src("tests/fixtures/supports/" + fixture + ".yaml"), "--seed 1 --time-limit 0.001", out, log), 1) << log;
+  json goal = json::object();
+  if (fs::exists(out / "report.json")) goal = readJson(out / "report.json").at("supports").value("goal", json::object());
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+  return goal;
+}
+
 // The fixture's settled start (report.json `supports.start`; a missing field fails the test).
 json settledStart(const std::string& fixture) {
   std::string log;
@@ -321,17 +333,29 @@ TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
   expectStartRefused("relinked", "changes its linking with the holes");
 }
 
+// The basis of the verdict's maxRestTwist (exec/measurements.hpp): CenterHook's settled goal,
+// turned 0.2 rad either way about the ring's own axis, rests where it is put (friction holds it;
+// measured 0.019 / 0.013 rad of turn in the settle). Turned 0.1 rad about an axis in its plane
+// instead, it does not (0.10-2.3 rad, docs/physics.md): the support sets the tilt, not the twist.
+TEST(Supports, ARestingRingStaysTurnedAboutItsOwnAxis) {
+  for (const char* fixture : {"twisted-plus", "twisted-minus"}) {
+    const json g = settledGoal(fixture);
+    EXPECT_LT(g.value("turned_rad", 1.0), 0.05) << fixture;
+    EXPECT_LT(g.value("moved_m", 1.0), 0.003) << fixture;
+    EXPECT_EQ(g.value("support", ""), "card") << fixture;
+  }
+}
+
 // CenterHook's settled goal hangs flush against the card, where no grasp of either arm reaches
 // its free pose: the solve lets go of the ring higher on its own fall, at a pose whose settle
-// (at planning time) lands on the settled goal without a deep impact, and physics puts it there.
-// The final orientation is not asserted: after the drop the ring comes to rest spun 0.06-0.09 rad
-// about its own axis in most runs (docs/physics.md, "A drop on the goal's fall"), over the
-// verdict's 0.05 rad.
+// (at planning time) lands on the settled goal without a deep impact, and physics puts it there:
+// the verdict passes, the ring tilted at most 0.05 rad and turned about its own axis (which
+// physics leaves free) at most 0.2 rad from the settled goal.
 TEST(Supports, AGoalNoGraspReachesIsLetGoOfHigherOnItsFall) {
   const fs::path out = tmpDir("drop");
   std::string log;
   const int rc = solve(src("scenarios/centerhook.yaml"), "--seed 1 --support real --execute", out, log);
-  ASSERT_TRUE(rc == 0 || rc == 1) << log;  // 1: the verdict failed (checked below, in part)
+  EXPECT_EQ(rc, 0) << log;
   const json report = readJson(out / "report.json");
   ASSERT_TRUE(report.at("success").get<bool>()) << log;
   const json& g = report.at("supports").at("goal");
@@ -347,7 +371,10 @@ TEST(Supports, AGoalNoGraspReachesIsLetGoOfHigherOnItsFall) {
   EXPECT_TRUE(r.ok) << r.summary();
   const json exe = readJson(out / "execution.json");
   const json& fin = exe.at("final_ring");
+  EXPECT_TRUE(exe.at("passed").get<bool>()) << exe.at("reasons").dump();
   EXPECT_LT(fin.at("position_error_m").get<double>(), 0.005);
+  EXPECT_LE(fin.at("tilt_rad").get<double>(), 0.05);
+  EXPECT_LE(fin.at("twist_rad").get<double>(), 0.2);
   EXPECT_LT(fin.at("speed_m_s").get<double>(), 0.001);
   EXPECT_LE(exe.at("penetration").at("max_depth_m").get<double>(), 0.001);
   EXPECT_EQ(exe["support"]["goal"]["touching"], json::array({"card"}));
