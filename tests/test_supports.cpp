@@ -320,11 +320,43 @@ TEST(Supports, ASlowSwingIsWaitedFor) {
 // On the card with MuJoCo's default contact softness physics wedged this ring 4.0 mm into
 // card_bottom, and the settle refuses a rest deeper than 0.75 mm (kMaxRestDepth). The stiff card
 // (scripts/gen_puzzle.py CARD_CONTACT) holds it at the surface: it settles and is planned from.
-// (No random instance of 160 wedges on the stiff card, so the refusal has no real case here.)
+// (No random instance of 160 wedges on the stiff card; the refusal is tested on a softened copy
+// of the card below.)
 TEST(Supports, ARingTheSoftCardWedgedRestsOnTheStiffOne) {
   const json st = settledStart("wedged");
   EXPECT_LT(st.at("depth_m").get<double>(), 0.00075);
   EXPECT_EQ(st.at("support"), "card");
+}
+
+// The refusal of a wedged rest, on the card physics wedged it into: the same start in the scene
+// with the card's contact softened back to MuJoCo's defaults (the stiff card's solref and
+// priority taken out of a copy of models/puzzle/puzzle.xml) rests 4.0 mm deep and is refused,
+// exit 2, one line naming the file and ring.start.
+TEST(Supports, AStartWedgedIntoASoftCardIsRefused) {
+  const fs::path dir = tmpDir("soft_card");
+  fs::create_directories(dir / "puzzle");
+  fs::create_directory_symlink(src("models/pr2"), dir / "pr2");
+  fs::copy_file(src("models/scene.xml"), dir / "scene.xml");
+  std::ifstream in(src("models/puzzle/puzzle.xml"));
+  std::string puzzle((std::istreambuf_iterator<char>(in)), {});
+  const std::string stiff = " solref=\"0.005 1\" priority=\"1\"";
+  const size_t at = puzzle.find(stiff);
+  ASSERT_NE(at, std::string::npos) << "the card's contact in models/puzzle/puzzle.xml changed";
+  puzzle.erase(at, stiff.size());
+  std::ofstream(dir / "puzzle" / "puzzle.xml") << puzzle;
+  std::ifstream fin(src("tests/fixtures/supports/wedged.yaml"));
+  std::string yaml((std::istreambuf_iterator<char>(fin)), {});
+  for (size_t k = yaml.find("../../../"); k != std::string::npos; k = yaml.find("../../../")) yaml.replace(k, 9, src(""));
+  const std::string scene = src("models/scene.xml");
+  yaml.replace(yaml.find(scene), scene.size(), (dir / "scene.xml").string());
+  const fs::path scenario = dir / "wedged-soft.yaml";
+  std::ofstream(scenario) << yaml;
+  std::string log;
+  EXPECT_EQ(solve(scenario.string(), "--seed 1 --time-limit 0.001", dir / "out", log), 2) << log;
+  EXPECT_NE(log.find("wedged-soft.yaml: ring.start: "), std::string::npos) << log;
+  EXPECT_NE(log.find("physics wedged it into its support"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 // Through both holes when released, out of hole_a at rest: the settled start is another
