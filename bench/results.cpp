@@ -198,6 +198,7 @@ BenchResults readResults(const std::string& path) {
   b.options.jobs = static_cast<int>(jio::integer(get(o, "jobs", "options.jobs"), path, "options.jobs"));
   b.options.execute = jio::boolean(get(o, "execute", "options.execute"), path, "options.execute");
   if (o.contains("grasp")) b.options.grasp = jio::string(o["grasp"], path, "options.grasp");
+  if (o.contains("support") && !o["support"].is_null()) b.options.support = jio::string(o["support"], path, "options.support");
   b.options.baselines = jio::boolean(get(o, "baselines", "options.baselines"), path, "options.baselines");
   b.options.out = b.outDir;
   b.executeAvailable = jio::boolean(get(o, "execute_available", "options.execute_available"), path,

@@ -25,6 +25,7 @@ struct Options {
   bool execute = false, baselines = false;
   std::string grasp = "friction";  // with execute: `tangle execute --grasp` per mode, comma-separated
                                    // ("friction", "weld", "friction,weld": a column per mode)
+  std::string support;             // "": each scenario's supports; else `tangle solve --support` (WORD or START,GOAL)
   std::string out;
 };
 std::vector<std::string> strategiesOf(const Options& o);  // "both": lazy, eager

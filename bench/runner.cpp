@@ -195,6 +195,7 @@ void runEach(std::vector<RunResult>& runs, const Options& o, const std::string& 
       argv.push_back("--time-limit");
       argv.push_back(fmt("%.17g", o.timeLimit));
     }
+    if (!o.support.empty()) argv.insert(argv.end(), {"--support", o.support});
     active[spawn(argv, r.dir + "/solve.log")] = {i, false, Clock::now()};
   };
   while (finished < runs.size()) {

@@ -185,6 +185,7 @@ int runOnSlurm(BenchResults b, const SlurmOptions& so, const std::string& self) 
   cmd.insert(cmd.end(), {"--runs", std::to_string(o.runs), "--seed", std::to_string(o.seed), "--strategy", o.strategy,
                          "--jobs", std::to_string(o.jobs)});
   if (o.timeLimit > 0) cmd.insert(cmd.end(), {"--time-limit", fmt("%.17g", o.timeLimit)});
+  if (!o.support.empty()) cmd.insert(cmd.end(), {"--support", o.support});
   if (o.execute) cmd.insert(cmd.end(), {"--execute", "--grasp", o.grasp});
   if (o.baselines) cmd.push_back("--baselines");
   cmd.insert(cmd.end(), {"--shard", "{task}/{tasks}", "--out", out + "/shards/{task}"});

@@ -4,7 +4,8 @@
 // --jobs changes nothing but the timing). Its report.json gives the numbers; we add its wall and
 // CPU time and, with --execute, the physics verdict of `tangle execute`.
 //   tangle-bench [--problems NAME|all|FILE.yaml|FOLDER ...] [--runs N] [--seed S]
-//                [--strategy lazy|eager|both] [--time-limit S] [--jobs J] [--execute] [--baselines]
+//                [--strategy lazy|eager|both] [--time-limit S] [--support W|START,GOAL] [--jobs J]
+//                [--execute [--grasp friction|weld|friction,weld]] [--baselines]
 //                [--shard K/N | --slurm [--partition P] [--tasks N] [--max-running M] [--time T]
 //                 [--cpus-per-task C] [--mem M] [--no-wait]] --out DIR
 //   tangle-bench merge SHARD_DIR... --out DIR
@@ -80,6 +81,9 @@ Invocation parse(int argc, char** argv) {
   app.add_flag("--execute", o.execute, "also run `tangle execute` on every plan (physics verdict)");
   app.add_option("--grasp", o.grasp,
                  "with --execute: friction, weld or friction,weld (a physics column per mode; docs/physics.md)");
+  app.add_option("--support", o.support,
+                 "real, resting, fixture or START,GOAL: every solve's ring supports instead of the scenario's "
+                 "(`tangle solve --support`; docs/physics.md)");
   app.add_flag("--baselines", o.baselines, "also run bench_ring (level 1 against OMPL planners from scratch)");
   app.add_option("--shard", shard, "K/N: run only shard K of N of the runs, write a shard folder (see merge)");
   app.add_flag("--slurm", inv.slurm, "run the campaign as a Slurm job array of shards, wait, merge");
@@ -99,6 +103,12 @@ Invocation parse(int argc, char** argv) {
   if (graspModesOf(o).empty()) badInput("--grasp: give friction, weld or friction,weld");
   for (const std::string& g : graspModesOf(o))
     if (g != "friction" && g != "weld") badInput("--grasp: unknown grasp mode '" + g + "' (friction, weld)");
+  if (app.count("--support")) {
+    const std::size_t comma = o.support.find(',');
+    for (const std::string& word : {o.support.substr(0, comma), comma == std::string::npos ? "real" : o.support.substr(comma + 1)})
+      if (word != "real" && word != "resting" && word != "fixture")
+        badInput("--support: unknown support '" + word + "' (real, resting or fixture; or START,GOAL)");
+  }
   if (o.seed < 1 || o.seed > (~0ull >> 2)) badInput("--seed: must be a positive integer");
   if (app.count("--time-limit") && !(o.timeLimit > 0 && std::isfinite(o.timeLimit)))
     badInput("--time-limit: must be a positive number of seconds, not " + fmt("%g", o.timeLimit));

@@ -127,6 +127,9 @@ std::string runsTable(const BenchResults& b) {
        "(total - set-up) / recheck is the median over the solved runs of the planning time over the time one more "
        "collision check of the run's own plan's samples takes (report.json `time.recheck`): the planning's cost in "
        "units of its plan's check cost, which does not depend on the machine's speed. The paper's numbers are its Table I (five runs each on its own hardware, with MoveIt!).\n";
+  if (!o.support.empty())
+    t << "\nSupports: `--support " << o.support
+      << "` for every solve instead of the scenarios' own (a resting end is settled by physics first, docs/physics.md).\n";
   std::vector<const RunResult*> failed;
   for (const RunResult& r : runs)
     if (!r.success) failed.push_back(&r);
@@ -217,6 +220,7 @@ json resultsJson(const BenchResults& b) {
                     {"jobs", o.jobs},
                     {"execute", o.execute},
                     {"grasp", o.grasp},
+                    {"support", o.support.empty() ? json(nullptr) : json(o.support)},
                     {"execute_available", b.executeAvailable},
                     {"baselines", o.baselines}}},
                   {"bench_seconds", b.benchSeconds}};

@@ -276,10 +276,32 @@ TEST(Bench, ScenarioFolderIsOneFamily) {
   if (!HasFailure()) fs::remove_all(root);
 }
 
+// --support: every solve gets `tangle solve --support`, so TakeOut's hooked start is settled by
+// physics (the run's report.json `supports.start`), and results.json and the table say so.
+TEST(Bench, SupportIsPassedToEverySolve) {
+  const fs::path root = tmpRoot(), out = root / "b";
+  ASSERT_EQ(sh(kBench + " --problems takeout --runs 1 --support real,fixture --out " + out.string() + " > " +
+               (root / "out").string() + " 2> " + (root / "err").string()),
+            0)
+      << slurp(root / "err");
+  const json res = json::parse(slurp(out / "results.json"));
+  EXPECT_EQ(res["options"]["support"], "real,fixture");
+  ASSERT_EQ(res["runs"].size(), 1u);
+  EXPECT_TRUE(res["runs"][0]["success"].get<bool>()) << res["runs"][0].dump();
+  const fs::path run = out / "runs" / "takeout-lazy-1";
+  const json report = json::parse(slurp(run / "report.json"));
+  ASSERT_TRUE(report.contains("supports")) << report.dump();
+  EXPECT_EQ(report["supports"]["start"]["support"], "card");
+  EXPECT_FALSE(report["supports"].contains("goal"));
+  EXPECT_NE(slurp(root / "out").find("Supports: `--support real,fixture`"), std::string::npos) << slurp(root / "out");
+  fs::remove_all(root);
+}
+
 TEST(Bench, BadInputIsOneLineAndExit2) {
   const fs::path root = tmpRoot();
   for (const std::string bad : {"--problems takeout,nosuch", "--runs 0", "--time-limit -1", "--jobs 0", "--strategy fast",
-                                "--shard 3/2", "--shard x", "--tasks 3", "--slurm --shard 1/2", "--slurm --time 1:2:3:4"}) {
+                                "--shard 3/2", "--shard x", "--tasks 3", "--slurm --shard 1/2", "--slurm --time 1:2:3:4",
+                                "--support sideways", "--support real,floor"}) {
     const fs::path err = root / "err.txt";
     EXPECT_EQ(sh(kBench + " " + bad + " --out " + (root / "o").string() + " > /dev/null 2> " + err.string()), 2) << bad;
     const std::string text = slurp(err);
