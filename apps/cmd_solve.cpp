@@ -12,6 +12,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "apps/commands.hpp"
 #include "exec/executor.hpp"
@@ -94,12 +95,7 @@ int run(const SolveArgs& a) {
   if (a.render && !disturbances.empty())
     throw InputError("command line", "--render", "filming a disturbed run is not supported yet (drop --disturb)");
   planner::Scenario s = planner::loadScenario(a.scenario);
-  if (!a.support.empty()) {
-    const auto comma = a.support.find(',');
-    s.startSupport = planner::parseSupport(a.support.substr(0, comma), "command line", "--support");
-    s.goalSupport = comma == std::string::npos ? s.startSupport
-                                               : planner::parseSupport(a.support.substr(comma + 1), "command line", "--support");
-  }
+  if (!a.support.empty()) std::tie(s.startSupport, s.goalSupport) = planner::parseSupportPair(a.support, "command line", "--support");
   if (!a.grasps.empty()) s.graspSet = plan::parseName<plan::GraspSet>(a.grasps, "command line", "--grasps");
   std::filesystem::create_directories(a.out);
   o.seed = a.seed;

@@ -39,6 +39,7 @@
 #include "bench/slurm_campaign.hpp"
 #include "bench/text.hpp"
 #include "bench/writers.hpp"
+#include "planner/scenario.hpp"
 #include "sim/error.hpp"
 
 namespace {
@@ -103,12 +104,7 @@ Invocation parse(int argc, char** argv) {
   if (graspModesOf(o).empty()) badInput("--grasp: give friction, weld or friction,weld");
   for (const std::string& g : graspModesOf(o))
     if (g != "friction" && g != "weld") badInput("--grasp: unknown grasp mode '" + g + "' (friction, weld)");
-  if (app.count("--support")) {
-    const std::size_t comma = o.support.find(',');
-    for (const std::string& word : {o.support.substr(0, comma), comma == std::string::npos ? "real" : o.support.substr(comma + 1)})
-      if (word != "real" && word != "resting" && word != "fixture")
-        badInput("--support: unknown support '" + word + "' (real, resting or fixture; or START,GOAL)");
-  }
+  if (app.count("--support")) tangle::planner::parseSupportPair(o.support, "command line", "--support");
   if (o.seed < 1 || o.seed > (~0ull >> 2)) badInput("--seed: must be a positive integer");
   if (app.count("--time-limit") && !(o.timeLimit > 0 && std::isfinite(o.timeLimit)))
     badInput("--time-limit: must be a positive number of seconds, not " + fmt("%g", o.timeLimit));

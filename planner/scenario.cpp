@@ -36,6 +36,12 @@ Support parseSupport(const std::string& word, const std::string& where, const st
   throw InputError(where, field, "unknown support '" + word + "' (real, resting or fixture)");
 }
 
+std::pair<Support, Support> parseSupportPair(const std::string& spec, const std::string& where, const std::string& field) {
+  const auto comma = spec.find(',');
+  const Support start = parseSupport(spec.substr(0, comma), where, field);
+  return {start, comma == std::string::npos ? start : parseSupport(spec.substr(comma + 1), where, field)};
+}
+
 sim::Pose parsePoseSpec(const std::string& spec, const std::string& where, const std::string& field) {
   const auto colon = spec.find(':');
   const std::string nums = spec.substr(0, colon);

@@ -2,6 +2,7 @@
 // A planning problem as a YAML file (format: docs/scenario-format.md).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plan/vocabulary.hpp"
@@ -46,6 +47,8 @@ struct Scenario {
 // A support word: `real` (= `resting`: the ring lies on the card or the table by contact) or
 // `fixture` (the paper's: held where it is). Else InputError(where, field, ...).
 Support parseSupport(const std::string& word, const std::string& where, const std::string& field);
+// A command line's `--support WORD` (both ends) or `START,GOAL`: the start's and the goal's support.
+std::pair<Support, Support> parseSupportPair(const std::string& spec, const std::string& where, const std::string& field);
 
 // The grasp set a solve of `s` uses: the scenario's, else Faces for a resting end (the ring lies
 // against its support on one face), else the paper's.
