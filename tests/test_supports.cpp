@@ -368,7 +368,7 @@ TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
 // The basis of the verdict's maxRestTwist (exec/measurements.hpp): CenterHook's settled goal,
 // turned 0.2 rad either way about the ring's own axis, rests where it is put (friction holds it;
 // measured 0.019 / 0.013 rad of turn in the settle). Turned 0.1 rad about an axis in its plane
-// instead, it does not (0.10-2.3 rad, docs/physics.md): the support sets the tilt, not the twist.
+// instead, it does not (0.04-2.3 rad, docs/physics.md): the support sets the tilt, not the twist.
 TEST(Supports, ARestingRingStaysTurnedAboutItsOwnAxis) {
   for (const char* fixture : {"twisted-plus", "twisted-minus"}) {
     const json g = settledGoal(fixture);
