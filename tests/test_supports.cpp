@@ -258,35 +258,26 @@ TEST(Supports, ARestingGoalIsApproachedInItsOwnOrientation) {
 
 namespace {
 
-// `tangle solve FIXTURE --time-limit 0.001`: the exit code, the log and the report's settled start.
-int settleOnly(const std::string& fixture, std::string& log, json& start) {
+// `tangle solve FIXTURE --time-limit 0.001`: the exit code, the log and the report's settled
+// `end` ("start" or "goal").
+int settleOnly(const std::string& fixture, std::string& log, json& settled, const char* end = "start") {
   const fs::path out = tmpDir("settle_" + fixture);
   const int rc = solve(src("tests/fixtures/supports/" + fixture + ".yaml"), "--seed 1 --time-limit 0.001", out, log);
-  if (fs::exists(out / "report.json")) start = readJson(out / "report.json").at("supports").value("start", json());
+  if (fs::exists(out / "report.json")) settled = readJson(out / "report.json").at("supports").value(end, json());
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
   return rc;
 }
 
-// The fixture's settled goal (a fixture start): report.json `supports.goal`.
-json settledGoal(const std::string& fixture) {
-  const fs::path out = tmpDir("settle_" + fixture);
+// The fixture's settled start or goal (report.json `supports.start` / `.goal`; a missing field
+// fails the test).
+json settledEnd(const std::string& fixture, const char* end) {
   std::string log;
-  EXPECT_EQ(solve(src("tests/fixtures/supports/" + fixture + ".yaml"), "--seed 1 --time-limit 0.001", out, log), 1) << log;
-  json goal = json::object();
-  if (fs::exists(out / "report.json")) goal = readJson(out / "report.json").at("supports").value("goal", json::object());
-  fs::remove_all(out);
-  fs::remove(out.string() + ".log");
-  return goal;
+  json settled;
+  EXPECT_EQ(settleOnly(fixture, log, settled, end), 1) << log;
+  return settled.is_object() ? settled : json::object();
 }
-
-// The fixture's settled start (report.json `supports.start`; a missing field fails the test).
-json settledStart(const std::string& fixture) {
-  std::string log;
-  json st;
-  EXPECT_EQ(settleOnly(fixture, log, st), 1) << log;
-  return st.is_object() ? st : json::object();
-}
+json settledStart(const std::string& fixture) { return settledEnd(fixture, "start"); }
 
 // The fixture's start refused: exit 2, one line naming the file and ring.start, with `why`.
 void expectStartRefused(const std::string& fixture, const std::string& why) {
@@ -337,15 +328,13 @@ TEST(Supports, AStartWedgedIntoASoftCardIsRefused) {
   fs::create_directories(dir / "puzzle");
   fs::create_directory_symlink(src("models/pr2"), dir / "pr2");
   fs::copy_file(src("models/scene.xml"), dir / "scene.xml");
-  std::ifstream in(src("models/puzzle/puzzle.xml"));
-  std::string puzzle((std::istreambuf_iterator<char>(in)), {});
+  std::string puzzle = testutil::slurp(src("models/puzzle/puzzle.xml"));
   const std::string stiff = " solref=\"0.005 1\" priority=\"1\"";
   const size_t at = puzzle.find(stiff);
   ASSERT_NE(at, std::string::npos) << "the card's contact in models/puzzle/puzzle.xml changed";
   puzzle.erase(at, stiff.size());
   std::ofstream(dir / "puzzle" / "puzzle.xml") << puzzle;
-  std::ifstream fin(src("tests/fixtures/supports/wedged.yaml"));
-  std::string yaml((std::istreambuf_iterator<char>(fin)), {});
+  std::string yaml = testutil::slurp(src("tests/fixtures/supports/wedged.yaml"));
   for (size_t k = yaml.find("../../../"); k != std::string::npos; k = yaml.find("../../../")) yaml.replace(k, 9, src(""));
   const std::string scene = src("models/scene.xml");
   yaml.replace(yaml.find(scene), scene.size(), (dir / "scene.xml").string());
@@ -371,7 +360,7 @@ TEST(Supports, ASettleThatChangesTheLinkingIsRefused) {
 // instead, it does not (0.04-2.3 rad, docs/physics.md): the support sets the tilt, not the twist.
 TEST(Supports, ARestingRingStaysTurnedAboutItsOwnAxis) {
   for (const char* fixture : {"twisted-plus", "twisted-minus"}) {
-    const json g = settledGoal(fixture);
+    const json g = settledEnd(fixture, "goal");
     EXPECT_LT(g.value("turned_rad", 1.0), 0.05) << fixture;
     EXPECT_LT(g.value("moved_m", 1.0), 0.003) << fixture;
     EXPECT_EQ(g.value("support", ""), "card") << fixture;
